@@ -1,0 +1,149 @@
+//! [`Tire`]: any supported model, chosen from what a property file says it is.
+
+use std::path::Path;
+
+use crate::mf::{MagicFormula, MfVersion};
+use crate::model::{
+    PeakFriction, RelaxationLengths, Side, SlipMode, SlipStiffness, TireDescription, TireForces,
+    TireInput, TireModel,
+};
+use crate::pac89::Pac89;
+use crate::tir::TirFile;
+use crate::TireError;
+
+/// Supported property-file formats, as the error message lists them.
+const SUPPORTED: &str = "PROPERTY_FILE_FORMAT 'PAC89', 'PAC2002', 'MF_05', 'MF_52', 'MF_61', \
+'MF_62', or 'USER' with FITTYP 5, 6, 21, 52, 61 or 62";
+
+/// A tire model of any supported kind. An enum rather than a trait object, so the plant
+/// calls it without indirection or allocation.
+// Both variants hold their coefficients inline: boxing would add an indirection per call.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Debug)]
+pub enum Tire {
+    /// Adams PAC89 (Bakker, Nyborg, Pacejka 1989).
+    Pac89(Pac89),
+    /// Magic Formula 5.2 (PAC2002, MF_05), 6.1 or 6.2.
+    MagicFormula(MagicFormula),
+}
+
+/// Which model a file holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TireFormat {
+    /// PAC89.
+    Pac89,
+    /// A Magic Formula version.
+    MagicFormula(MfVersion),
+}
+
+impl Tire {
+    /// Read a `.tir` file and build the model it describes.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, TireError> {
+        Self::from_tir(&TirFile::read(path)?)
+    }
+
+    /// Build the model a parsed file describes.
+    pub fn from_tir(file: &TirFile) -> Result<Self, TireError> {
+        Ok(match detect_format(file)? {
+            TireFormat::Pac89 => Tire::Pac89(Pac89::from_tir(file)?),
+            TireFormat::MagicFormula(v) => Tire::MagicFormula(MagicFormula::from_tir(file, v)?),
+        })
+    }
+
+    /// The same tire mounted on `side` (mirrored if the file was measured on the other).
+    pub fn mounted_on(self, side: Side) -> Self {
+        match self {
+            Tire::Pac89(t) => Tire::Pac89(t.mounted_on(side)),
+            Tire::MagicFormula(t) => Tire::MagicFormula(t.mounted_on(side)),
+        }
+    }
+
+    fn inner(&self) -> &dyn TireModel {
+        match self {
+            Tire::Pac89(t) => t,
+            Tire::MagicFormula(t) => t,
+        }
+    }
+}
+
+/// Decide the model from PROPERTY_FILE_FORMAT and FITTYP.
+pub fn detect_format(file: &TirFile) -> Result<TireFormat, TireError> {
+    let unknown = |key: &str| {
+        let e = file.entry(key);
+        TireError::UnknownFormat {
+            file: file.name().to_string(),
+            line: e.map_or(0, |e| e.line),
+            key: key.to_string(),
+            value: e.map_or_else(|| "(absent)".to_string(), |e| e.raw.clone()),
+            supported: SUPPORTED.to_string(),
+        }
+    };
+    let fittyp = || -> Result<Option<MfVersion>, TireError> {
+        let Some(v) = file.number("FITTYP")? else {
+            return Ok(None);
+        };
+        match v as i64 {
+            _ if v.fract() != 0.0 => Err(unknown("FITTYP")),
+            5 | 6 | 21 | 52 => Ok(Some(MfVersion::Mf52)),
+            61 => Ok(Some(MfVersion::Mf61)),
+            62 => Ok(Some(MfVersion::Mf62)),
+            _ => Err(unknown("FITTYP")),
+        }
+    };
+    let format = file
+        .text("PROPERTY_FILE_FORMAT")
+        .map(|s| s.trim().to_ascii_uppercase());
+    Ok(match format.as_deref() {
+        Some("PAC89") => TireFormat::Pac89,
+        Some("PAC2002") | Some("PAC02") => TireFormat::MagicFormula(MfVersion::Pac2002),
+        Some("MF_05") | Some("MF_52") | Some("MF52") => TireFormat::MagicFormula(MfVersion::Mf52),
+        Some("MF_61") | Some("MF61") => TireFormat::MagicFormula(MfVersion::Mf61),
+        Some("MF_62") | Some("MF62") => TireFormat::MagicFormula(MfVersion::Mf62),
+        Some("USER") | None => match fittyp()? {
+            Some(v) => TireFormat::MagicFormula(v),
+            None if format.is_none() => return Err(unknown("PROPERTY_FILE_FORMAT")),
+            None => return Err(unknown("FITTYP")),
+        },
+        Some(_) => return Err(unknown("PROPERTY_FILE_FORMAT")),
+    })
+}
+
+impl TireModel for Tire {
+    #[inline]
+    fn evaluate(&self, input: &TireInput, mode: SlipMode) -> TireForces {
+        match self {
+            Tire::Pac89(t) => t.evaluate(input, mode),
+            Tire::MagicFormula(t) => t.evaluate(input, mode),
+        }
+    }
+    fn default_mode(&self) -> SlipMode {
+        self.inner().default_mode()
+    }
+    fn nominal_load_n(&self) -> f64 {
+        self.inner().nominal_load_n()
+    }
+    fn unloaded_radius_m(&self) -> f64 {
+        self.inner().unloaded_radius_m()
+    }
+    fn low_speed_threshold_mps(&self) -> f64 {
+        self.inner().low_speed_threshold_mps()
+    }
+    fn vertical_stiffness_n_per_m(&self) -> f64 {
+        self.inner().vertical_stiffness_n_per_m()
+    }
+    fn effective_rolling_radius_m(&self, fz_n: f64, omega_radps: f64) -> f64 {
+        self.inner().effective_rolling_radius_m(fz_n, omega_radps)
+    }
+    fn slip_stiffness(&self, fz_n: f64) -> SlipStiffness {
+        self.inner().slip_stiffness(fz_n)
+    }
+    fn peak_friction(&self, fz_n: f64) -> PeakFriction {
+        self.inner().peak_friction(fz_n)
+    }
+    fn relaxation_lengths(&self, fz_n: f64) -> RelaxationLengths {
+        self.inner().relaxation_lengths(fz_n)
+    }
+    fn describe(&self) -> TireDescription {
+        self.inner().describe()
+    }
+}
