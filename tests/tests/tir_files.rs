@@ -166,3 +166,43 @@ fn a_file_that_is_not_there() {
     assert!(matches!(err, TireError::Io { .. }));
     assert!(err.to_string().contains("does_not_exist.tir"));
 }
+
+#[test]
+fn units_section_converts_dimensional_keys_to_si() {
+    // The seed file written in millimetres and kilonewtons is the same tire.
+    let si = std::fs::read_to_string(repo_root().join("data/tir/seed_car_pac89.tir")).unwrap();
+    let replaced: String = si
+        .lines()
+        .map(|l| {
+            let key = l.split('=').next().unwrap_or("").trim();
+            match key {
+                "LENGTH" => "LENGTH = 'mm'".to_string(),
+                "FORCE" => "FORCE = 'kN'".to_string(),
+                "UNLOADED_RADIUS" => "UNLOADED_RADIUS = 340.6".to_string(),
+                "VERTICAL_STIFFNESS" => "VERTICAL_STIFFNESS = 0.2 $ kN/mm".to_string(),
+                "LATERAL_STIFFNESS" => "LATERAL_STIFFNESS = 0.19 $ kN/mm".to_string(),
+                _ => l.to_string(),
+            }
+        })
+        .map(|l| l + "\n")
+        .collect();
+    let parse = |text: &str| {
+        Tire::from_tir(&yawlab_tire::tir::TirFile::parse(text, "t.tir").unwrap()).unwrap()
+    };
+    let (a, b) = (parse(&si), parse(&replaced));
+    assert!((b.unloaded_radius_m() - 0.3406).abs() < 1e-12);
+    assert!((b.vertical_stiffness_n_per_m() - 2e5).abs() < 1e-6);
+    let i = TireInput {
+        fz_n: 3000.0,
+        kappa: -0.05,
+        alpha_rad: 0.07,
+        ..TireInput::default()
+    };
+    let (fa, fb) = (a.forces(&i), b.forces(&i));
+    assert!((fa.mz_nm - fb.mz_nm).abs() < 1e-9 && (fa.my_nm - fb.my_nm).abs() < 1e-9);
+    assert!(
+        (a.effective_rolling_radius_m(3000.0, 50.0) - b.effective_rolling_radius_m(3000.0, 50.0))
+            .abs()
+            < 1e-12
+    );
+}
