@@ -25,7 +25,8 @@ fn every_shipped_file_loads_and_gives_plausible_forces() {
             (0.3..2.0).contains(&peak.mu_x) && (0.3..2.0).contains(&peak.mu_y),
             "{name}: {peak:?}"
         );
-        // Driving slip drives, positive slip angle pushes to the left, force below 2 mu Fz.
+        // Driving slip drives; a negative (ISO) slip angle, the wheel sliding to its right,
+        // pushes to the left; forces below 2 Fz.
         let at = |kappa: f64, alpha_rad: f64| {
             tire.forces(&TireInput {
                 fz_n: fz,
@@ -35,7 +36,7 @@ fn every_shipped_file_loads_and_gives_plausible_forces() {
             })
         };
         let drive = at(0.1, 0.0);
-        let corner = at(0.0, 0.1);
+        let corner = at(0.0, -0.1);
         assert!(
             drive.fx_n > 0.2 * fz && drive.fx_n < 2.0 * fz,
             "{name}: {drive:?}"
@@ -45,7 +46,7 @@ fn every_shipped_file_loads_and_gives_plausible_forces() {
             "{name}: {corner:?}"
         );
         assert!(
-            at(-0.1, 0.0).fx_n < 0.0 && at(0.0, -0.1).fy_n < 0.0,
+            at(-0.1, 0.0).fx_n < 0.0 && at(0.0, 0.1).fy_n < 0.0,
             "{name}"
         );
         let k = tire.slip_stiffness(fz);

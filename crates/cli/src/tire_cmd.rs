@@ -16,8 +16,9 @@ const UNITS: &str = "\
 Units: SI throughout. Load and forces in N, moments in N*m, slip angle alpha and camber
 gamma in radians, longitudinal slip kappa dimensionless (0.1 = 10 %), speed in m/s.
 Axes: ISO-W (ISO 8855 wheel axes at the contact point): x forward in the wheel plane,
-y to the left, z up. Positive kappa (driving) gives positive Fx; positive alpha gives
-positive Fy.";
+y to the left, z up. Positive kappa (driving) gives positive Fx. The slip angle is ISO's,
+tan(alpha) = V_cy / |V_cx|: a positive alpha (the wheel sliding to its left) gives a
+negative Fy. Cornering stiffness is reported as the positive magnitude -dFy/dalpha.";
 
 const RANGES: &str = "\
 Swept options (--fz, --kappa, --alpha, --gamma) take
@@ -133,7 +134,7 @@ pub struct EvalArgs {
     #[arg(long, value_name = "SLIP", default_value = "0", allow_hyphen_values = true,
           value_parser = grid::parse_grid)]
     pub kappa: Grid,
-    /// Slip angle alpha, rad (ISO-W: positive alpha gives positive Fy).
+    /// Slip angle alpha, rad (ISO: tan(alpha) = V_cy / |V_cx|; positive alpha gives negative Fy).
     #[arg(long, value_name = "RAD", default_value = "0", allow_hyphen_values = true,
           value_parser = grid::parse_grid)]
     pub alpha: Grid,

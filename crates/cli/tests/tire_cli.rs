@@ -199,7 +199,7 @@ fn the_other_side_is_the_mirror_image() {
     let left = eval_rows(&args("0.05", "left"));
     let right = eval_rows(&args("-0.05", "right"));
     let (l, r) = (&left[0], &right[0]);
-    assert!(l[5] > 0.0, "fy at alpha 0.05: {}", l[5]);
+    assert!(l[5] < 0.0, "ISO-W: fy at alpha 0.05 is negative: {}", l[5]);
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs());
     assert!(close(r[4], l[4]), "fx {l:?} {r:?}");
     assert!(close(r[5], -l[5]), "fy {l:?} {r:?}");

@@ -22,6 +22,7 @@ pub mod mf;
 mod model;
 pub mod pac89;
 pub mod slip;
+mod switches;
 pub mod tir;
 mod tire;
 pub mod transient;

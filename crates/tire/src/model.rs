@@ -31,8 +31,8 @@ pub struct TireInput {
     /// Longitudinal slip kappa, dimensionless: (Omega * R_e - V_cx) / |V_cx| (ISO, positive
     /// when driving).
     pub kappa: f64,
-    /// Slip angle alpha, rad: tan(alpha) = -V_cy / |V_cx| (ISO-W; positive alpha gives
-    /// positive Fy).
+    /// Slip angle alpha, rad (ISO 8855 / ISO-W, seed eq. 3): tan(alpha) = V_cy / |V_cx|.
+    /// A real tire's Fy opposes it: positive alpha gives negative Fy.
     pub alpha_rad: f64,
     /// Inclination (camber) angle gamma, rad, positive rotating the wheel about +x.
     pub gamma_rad: f64,
@@ -114,7 +114,8 @@ impl TireForces {
 pub struct SlipStiffness {
     /// Longitudinal slip stiffness dFx/dkappa, N (per unit slip).
     pub longitudinal_n: f64,
-    /// Cornering stiffness dFy/dalpha, N/rad.
+    /// Cornering stiffness -dFy/dalpha, N/rad: the positive magnitude (in ISO-W axes Fy
+    /// falls as alpha rises; MF files write it as a negative Kya).
     pub cornering_n_per_rad: f64,
 }
 

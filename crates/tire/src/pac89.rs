@@ -2,11 +2,14 @@
 //! PAC89 property file describes it (coefficients A0-A13, B0-B10, C0-C17), the model of the
 //! seed paper.
 //!
-//! The coefficients keep their native units inside the formulas: load in kN, slip angle and
-//! camber in degrees, longitudinal slip in percent; forces come out in N and moments in N*m.
-//! [`Pac89::evaluate`] converts its SI inputs at the boundary (`Fz/1000`, `alpha*180/pi`,
-//! `100*kappa`) and returns SI, ISO-W forces. With the Adams example set a positive slip angle
-//! gives a positive Fy and a negative Mz, the ISO-W signs, so no sign change is needed.
+//! The coefficients keep their native units and axes inside the formulas: load in kN, slip
+//! angle and camber in degrees, longitudinal slip in percent, forces in N and moments in N*m,
+//! in Adams' "modified SAE" axes, where the formulas give Fy and Mz with the opposite sign of
+//! ISO-W for the same ISO slip angle and camber (the example set's a3 > 0 makes Fy rise with
+//! alpha). The boundary converts once: the formulas see `Fz/1000`, `alpha*180/pi`,
+//! `gamma*180/pi`, `100*kappa`, and `Fy = -Fy_formula`, `Mz = -Mz_formula` come out (as
+//! Project Chrono's ChPac89Tire does). Then a positive ISO slip angle gives a negative Fy,
+//! and a positive camber (top of the wheel to the right) pushes to the right, as real tires do.
 //!
 //! Pure slip (Magic Formula `y = D sin(C atan(B x - E (B x - atan(B x)))) + Sv`, `x = X + Sh`):
 //!
@@ -20,12 +23,15 @@
 //! stiffness BCD is kept, as LMUX / LMUY do in the later Magic Formulas.
 //!
 //! Combined slip (USE_MODE 4, the default): friction ellipse ([`crate::combined`], seed eq. 5)
-//! on Fx and Fy; the slip-driven part of Mz is reduced with Fy's factor, and the aligning
-//! moment gets the moment of Fx about the laterally deflected contact patch (seed eqs. 6-7):
-//! the patch moves by `Fy / LATERAL_STIFFNESS` along y, so `Mz += -Fx * Fy / LATERAL_STIFFNESS`
-//! in ISO-W (braking, Fx < 0, lowers the aligning moment, as measured tires do). PAC89 has no
-//! overturning-moment coefficients: Mx = 0. Rolling resistance: `My = -ROLLING_RESISTANCE *
-//! Fz * R0` times the smooth rolling direction.
+//! on Fx and Fy; the slip-driven part of Mz is reduced with Fy's factor, and the moments get
+//! the contribution of the laterally deflected contact patch (seed eqs. 6-7): the patch moves
+//! by `deflection = Fy / LATERAL_STIFFNESS` along y, so Fx acting there adds
+//! `Mz = -Fx * deflection` and Fz adds `Mx = Fz * deflection` (ISO-W, moment = r x F). The
+//! seed writes `Mz + Fx * deflection` in Adams' axes; in ISO-W the sign follows from the
+//! geometry: braking (Fx < 0) raises the aligning moment towards positive values and driving
+//! increases its magnitude, as measured tires do (Pacejka, *Tire and Vehicle Dynamics*, sec.
+//! 4.3.2). Without LATERAL_STIFFNESS neither term is added. Rolling resistance:
+//! `My = -ROLLING_RESISTANCE * Fz * R0` times the smooth rolling direction.
 //!
 //! Keys the Adams PAC89 file leaves out, and what is taken instead (each listed by
 //! [`TireModel::describe`] when used): FNOMIN (the nominal load, used only for reporting and
@@ -40,6 +46,7 @@ use crate::model::{
     TireInput, TireModel,
 };
 use crate::slip::{low_speed_factor, rolling_direction};
+use crate::switches::{measured_side, Outputs, UseMode};
 use crate::tir::TirFile;
 use crate::TireError;
 
@@ -70,6 +77,8 @@ pub struct Pac89 {
     measured_side: Side,
     mounted_side: Side,
     default_mode: SlipMode,
+    /// A negative USE_MODE: the characteristics are mirrored as well.
+    mirrored_characteristics: bool,
     notes: Vec<String>,
 }
 
@@ -180,20 +189,16 @@ impl Pac89 {
                 1.0
             }
         };
-        let measured_side = read_side(file, &mut notes)?;
-        let default_mode = match file.entry("USE_MODE") {
-            None => SlipMode::Combined,
-            Some(e) => match file.as_number(e)?.abs() as i64 % 10 {
-                3 => SlipMode::Pure,
-                4 => SlipMode::Combined,
-                _ => {
-                    return Err(file.bad_value(
-                        e,
-                        "PAC89 supports USE_MODE ending in 3 (uncombined) or 4 (combined)",
-                    ))
-                }
-            },
-        };
+        let (measured_side, side_given) = measured_side(file)?;
+        if !side_given {
+            notes.push("TYRESIDE absent or 'UNKNOWN': measured on the left".into());
+        }
+        let use_mode = UseMode::read(file)?;
+        if use_mode.outputs != Outputs::All {
+            let e = file.entry("USE_MODE").expect("USE_MODE was read");
+            return Err(file.bad_value(e, "PAC89 supports USE_MODE 3 (uncombined) or 4 (combined)"));
+        }
+        let default_mode = use_mode.default_mode;
         Ok(Self {
             a,
             b,
@@ -208,6 +213,7 @@ impl Pac89 {
             vx_low_mps,
             measured_side,
             mounted_side: measured_side,
+            mirrored_characteristics: use_mode.mirrored,
             default_mode,
             notes,
         })
@@ -299,66 +305,45 @@ impl Pac89 {
 
         let alpha_deg = input.alpha_rad * DEG_PER_RAD;
         let kappa_pct = input.kappa * 100.0;
+        // Modified SAE -> ISO-W: Fy and Mz change sign (module doc).
         let fx0 = lon.at(kappa_pct);
-        let fy0 = lat.at(alpha_deg);
-        let mz0 = ali.at(alpha_deg);
-        let (fx, fy, mz) = match mode {
-            SlipMode::Pure => (fx0, fy0, mz0),
+        let fy0 = -lat.at(alpha_deg);
+        let mz0 = -ali.at(alpha_deg);
+        let (fx, fy, mz, mx) = match mode {
+            SlipMode::Pure => (fx0, fy0, mz0, 0.0),
             SlipMode::Combined => {
                 let pure = PureSlipForces {
                     fx0_n: fx0,
                     fy0_n: fy0,
                     fx0_at_zero_n: lon.at(0.0),
-                    fy0_at_zero_n: lat.at(0.0),
+                    fy0_at_zero_n: -lat.at(0.0),
                     peak_x_n: lon.d.abs(),
                     peak_y_n: lat.d.abs(),
                 };
                 let comb = friction_ellipse(input.kappa, input.alpha_rad.tan(), &pure);
-                let mz_zero = ali.at(0.0);
+                let mz_zero = -ali.at(0.0);
                 let mut mz = mz_zero + comb.factor_y * (mz0 - mz_zero);
+                let mut mx = 0.0;
                 if let Some(k) = self.lateral_stiffness_n_per_m {
-                    mz -= comb.fx_n * comb.fy_n / k;
+                    let deflection_m = comb.fy_n / k;
+                    mz -= comb.fx_n * deflection_m;
+                    mx = fz_eval_n * deflection_m;
                 }
-                (comb.fx_n, comb.fy_n, mz)
+                (comb.fx_n, comb.fy_n, mz, mx)
             }
         };
         TireForces {
             fx_n: fx * load_scale,
             fy_n: fy * load_scale,
             fz_n,
-            mx_nm: 0.0,
+            mx_nm: mx * load_scale,
             my_nm,
             mz_nm: mz * load_scale,
         }
     }
 
     fn mirrored(&self) -> bool {
-        self.mounted_side != self.measured_side
-    }
-}
-
-/// TYRESIDE: the side the coefficients were measured on ('UNKNOWN' or absent: left).
-pub(crate) fn read_side(file: &TirFile, notes: &mut Vec<String>) -> Result<Side, TireError> {
-    match file.entry("TYRESIDE") {
-        None => {
-            notes.push("TYRESIDE absent: measured on the left".into());
-            Ok(Side::Left)
-        }
-        Some(e) => match file
-            .text("TYRESIDE")
-            .unwrap_or("")
-            .trim()
-            .to_ascii_uppercase()
-            .as_str()
-        {
-            "LEFT" => Ok(Side::Left),
-            "RIGHT" => Ok(Side::Right),
-            "UNKNOWN" | "SYMMETRIC" => {
-                notes.push("TYRESIDE UNKNOWN: taken as measured on the left".into());
-                Ok(Side::Left)
-            }
-            _ => Err(file.bad_value(e, "TYRESIDE must be 'LEFT', 'RIGHT' or 'UNKNOWN'")),
-        },
+        (self.mounted_side != self.measured_side) != self.mirrored_characteristics
     }
 }
 
@@ -433,7 +418,7 @@ impl TireModel for Pac89 {
     fn describe(&self) -> TireDescription {
         TireDescription {
             model: MODEL.into(),
-            combined_slip: "friction ellipse (seed eq. 5) with Fx*Fy/LATERAL_STIFFNESS in Mz"
+            combined_slip: "friction ellipse (seed eq. 5); contact-patch deflection Fy/LATERAL_STIFFNESS in Mz and Mx"
                 .into(),
             measured_side: self.measured_side,
             mounted_side: self.mounted_side,

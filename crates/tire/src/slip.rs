@@ -1,11 +1,11 @@
 //! Slip kinematics (seed eqs. 3-4): longitudinal slip and slip angle from the velocity of
 //! the wheel centre, the wheel spin and the effective rolling radius, and the low-speed fade.
 //!
-//! ISO-W conventions (Pacejka, *Tire and Vehicle Dynamics*, 3rd ed., eqs. 2.10-2.12):
-//! slip velocity `V_sx = V_cx - Omega * R_e`, `V_sy = V_cy`;
-//! `kappa = -V_sx / |V_cx|`, `tan(alpha) = -V_sy / |V_cx|`. The seed paper writes
-//! `tan(alpha) = V_sy / |V_x|` with the lateral slip velocity taken positive the other way;
-//! the physics is the same: the force opposes the sliding.
+//! ISO 8855 / ISO-W conventions, as MF-Tyre and the seed paper use them:
+//! slip velocity `V_sx = V_cx - Omega * R_e`, `V_sy = V_cy` (no turn slip);
+//! `kappa = -V_sx / |V_cx|` (seed eq. 4, with `|V_cx|` so reversing works),
+//! `tan(alpha) = V_sy / |V_cx|` (seed eq. 3). A tire's Fy opposes alpha (negative
+//! cornering stiffness in these axes).
 //!
 //! Below the file's VXLOW the denominator `|V_cx|` is held at VXLOW, so slips (and forces)
 //! stay finite and continuous through zero speed, and a parked wheel (no slip velocity) has
@@ -52,7 +52,7 @@ pub fn steady_slip(v: &WheelVelocity, re_m: f64, vx_low_mps: f64) -> Slip {
     let den = slip_denominator_mps(v.vx_mps, vx_low_mps);
     Slip {
         kappa: -vsx / den,
-        alpha_rad: (-vsy / den).atan(),
+        alpha_rad: (vsy / den).atan(),
         vsx_mps: vsx,
         vsy_mps: vsy,
     }
@@ -102,8 +102,8 @@ mod tests {
         };
         let s = steady_slip(&v, 0.3, 1.0);
         assert!((s.kappa - 0.1).abs() < 1e-12);
-        // Moving to the right (-y) -> positive alpha -> positive (leftward) Fy.
-        assert!((s.alpha_rad - 0.1f64.atan()).abs() < 1e-12);
+        // Moving to the right (-y): negative alpha (and a leftward, positive Fy).
+        assert!((s.alpha_rad + 0.1f64.atan()).abs() < 1e-12);
         // Reversing with the wheel spinning backwards faster: kappa < 0 pushes backwards.
         let v = WheelVelocity {
             vx_mps: -10.0,

@@ -5,10 +5,10 @@
 //!
 //! ```text
 //! sigma_kappa * d(kappa')/dt      + |V_cx| * kappa'      = -V_sx
-//! sigma_alpha * d(tan alpha')/dt  + |V_cx| * tan alpha'  = -V_sy
+//! sigma_alpha * d(tan alpha')/dt  + |V_cx| * tan alpha'  =  V_sy
 //! ```
 //!
-//! In steady state `kappa' = -V_sx / |V_cx|`, the slip of [`crate::slip::steady_slip`]. At
+//! In steady state `kappa' = -V_sx / |V_cx|`, `tan alpha' = V_sy / |V_cx|`, the slip of [`crate::slip::steady_slip`]. At
 //! standstill the states integrate the slip displacement, so the forces act as the carcass
 //! spring (`K / sigma`) instead of dividing by a vanishing speed. Nothing here divides by the
 //! speed. The model can be switched off ([`SlipDynamics::SteadyState`]).
@@ -56,7 +56,7 @@ impl TransientSlip {
         let sa = lengths.lateral_m.max(MIN_RELAXATION_LENGTH_M);
         Self {
             kappa: (-slip.vsx_mps - v * self.kappa) / sk,
-            tan_alpha: (-slip.vsy_mps - v * self.tan_alpha) / sa,
+            tan_alpha: (slip.vsy_mps - v * self.tan_alpha) / sa,
         }
     }
 
@@ -67,7 +67,7 @@ impl TransientSlip {
         let sk = lengths.longitudinal_m.max(MIN_RELAXATION_LENGTH_M);
         let sa = lengths.lateral_m.max(MIN_RELAXATION_LENGTH_M);
         self.kappa = relax(self.kappa, -slip.vsx_mps / sk, v / sk, dt_s);
-        self.tan_alpha = relax(self.tan_alpha, -slip.vsy_mps / sa, v / sa, dt_s);
+        self.tan_alpha = relax(self.tan_alpha, slip.vsy_mps / sa, v / sa, dt_s);
     }
 
     /// The slips to evaluate the tire with: kappa' and alpha', rad.
@@ -108,7 +108,7 @@ pub fn steady_target(slip: &Slip, vx_mps: f64, vx_low_mps: f64) -> TransientSlip
     let den = slip_denominator_mps(vx_mps, vx_low_mps);
     TransientSlip {
         kappa: -slip.vsx_mps / den,
-        tan_alpha: -slip.vsy_mps / den,
+        tan_alpha: slip.vsy_mps / den,
     }
 }
 
@@ -144,7 +144,7 @@ mod tests {
         for _ in 0..100 {
             x.advance(&s, 20.0, &L, 0.01);
         }
-        assert!((x.kappa - 0.1).abs() < 1e-9 && (x.tan_alpha - 0.05).abs() < 1e-9);
+        assert!((x.kappa - 0.1).abs() < 1e-9 && (x.tan_alpha + 0.05).abs() < 1e-9);
     }
 
     #[test]

@@ -63,7 +63,7 @@ fn close(actual: f64, expected: f64, rel: f64) -> bool {
 }
 
 /// Reference values worked by hand from the PAC89 formulas of the module doc (Adams/Tire
-/// help, "PAC89"), step by step in double precision with Python's `math` module:
+/// help, "PAC89"), in the formulas' own axes (ISO-W Fy and Mz are their negatives), step by step in double precision with Python's `math` module:
 /// Fz in kN, alpha and gamma in degrees, kappa in percent. For (Fz, alpha, gamma, kappa) =
 /// (4 kN, 4 deg, 0, 5 %): Fy: C = 1.65, D = (a1*4 + a2)*4 = 4456, BCD = a3 sin(2 atan(4/a4))
 /// = 1728.683274, B = 0.23511823, E = a6*4 + a7 = 0.689820, Sh = a9*4 + a10 = 0.057477 deg,
@@ -107,12 +107,12 @@ fn pure_slip_matches_hand_computed_values() {
         let lateral = tire.evaluate(&input(fz, 0.0, alpha, gamma), SlipMode::Pure);
         let longitudinal = tire.evaluate(&input(fz, kappa, 0.0, 0.0), SlipMode::Pure);
         assert!(
-            close(lateral.fy_n, fy, 1e-10),
+            close(lateral.fy_n, -fy, 1e-10),
             "Fy {} vs {fy}",
             lateral.fy_n
         );
         assert!(
-            close(lateral.mz_nm, mz, 1e-10),
+            close(lateral.mz_nm, -mz, 1e-10),
             "Mz {} vs {mz}",
             lateral.mz_nm
         );
@@ -139,7 +139,7 @@ fn zero_slip_slope_is_bcd() {
         };
         let slope = (fy(h) - fy(-h)) / (2.0 * h);
         assert!(
-            close(slope, k.cornering_n_per_rad, 1e-6),
+            close(-slope, k.cornering_n_per_rad, 1e-6),
             "{slope} vs {k:?}"
         );
         let fx = |s: f64| tire.evaluate(&input(fz, s, 0.0, 0.0), SlipMode::Pure).fx_n;
@@ -171,7 +171,7 @@ fn peak_is_d_times_mu() {
                 lat.mu = mu;
                 let mut lon = input(fz, s, 0.0, 0.0);
                 lon.mu = mu;
-                max_fy = max_fy.max(tire.evaluate(&lat, SlipMode::Pure).fy_n);
+                max_fy = max_fy.max(tire.evaluate(&lat, SlipMode::Pure).fy_n.abs());
                 max_fx = max_fx.max(tire.evaluate(&lon, SlipMode::Pure).fx_n);
             }
             // The sweep steps 0.005 deg / 1.7e-4: the maximum sits within 1e-5 of D.
@@ -191,7 +191,7 @@ fn peak_is_d_times_mu() {
     i.mu = 0.3;
     i.alpha_rad = 1e-6;
     let slope = tire.evaluate(&i, SlipMode::Pure).fy_n / 1e-6;
-    assert!(close(slope, k1.cornering_n_per_rad, 1e-6));
+    assert!(close(-slope, k1.cornering_n_per_rad, 1e-6));
 }
 
 #[test]
@@ -201,7 +201,10 @@ fn lateral_force_and_aligning_moment_are_odd_without_shifts() {
         let p = tire.evaluate(&input(3500.0, 0.0, alpha, 0.0), SlipMode::Pure);
         let m = tire.evaluate(&input(3500.0, 0.0, -alpha, 0.0), SlipMode::Pure);
         assert!(close(p.fy_n, -m.fy_n, 1e-12) && close(p.mz_nm, -m.mz_nm, 1e-12));
-        assert!(p.fy_n > 0.0, "positive alpha gives positive Fy (ISO-W)");
+        assert!(
+            p.fy_n < 0.0,
+            "ISO-W: a positive slip angle gives a negative Fy"
+        );
     }
 }
 
@@ -260,7 +263,8 @@ fn fx_times_deflection_term_in_the_aligning_moment() {
     let text = seed_text();
     let soft = pac89(&text);
     let stiff = pac89(&with_keys(&text, &[("LATERAL_STIFFNESS", 1.9e11)]));
-    let i = input(4000.0, -0.05, 4.0, 0.0);
+    // alpha = -4 deg (ISO): the wheel slides to the right, so Fy > 0 and Mz < 0.
+    let i = input(4000.0, -0.05, -4.0, 0.0);
     let a = soft.evaluate(&i, SlipMode::Combined);
     let b = stiff.evaluate(&i, SlipMode::Combined);
     let expected = -a.fx_n * a.fy_n / 190000.0;
@@ -269,8 +273,11 @@ fn fx_times_deflection_term_in_the_aligning_moment() {
         "{} vs {expected}",
         a.mz_nm - b.mz_nm
     );
+    // The vertical load acts at the deflected patch: Mx = Fz * Fy / k_y.
+    assert!(close(a.mx_nm, 4000.0 * a.fy_n / 190000.0, 1e-9), "{a:?}");
     // Braking (Fx < 0) with Fy > 0 raises the (negative) aligning moment towards zero.
-    assert!(a.fx_n < 0.0 && a.fy_n > 0.0 && a.mz_nm > b.mz_nm);
+    let free = soft.evaluate(&input(4000.0, 0.0, -4.0, 0.0), SlipMode::Combined);
+    assert!(a.fx_n < 0.0 && a.fy_n > 0.0 && free.mz_nm < 0.0 && a.mz_nm > b.mz_nm);
 }
 
 #[test]

@@ -1,0 +1,201 @@
+//! Self-aligning moment Mz: pneumatic trail t times a lateral force, the residual moment
+//! Mzr, and for combined slip the moment arm s of Fx.
+//!
+//! Pacejka, *Tire and Vehicle Dynamics*, eqs. 4.E31-4.E49 (pure slip) and 4.E71-4.E78
+//! (combined), with the corrections mfeval found to match TNO's solver: the trail and the
+//! residual moment use Besselink et al. (2010) eqs. A58 (Bt with QBZ4 gamma + QBZ5 |gamma|),
+//! A60 (Dt with QDZ3 gamma, no absolute value), A54-A55 (equivalent slip angles with
+//! `atan(sqrt(tan^2 alpha + (Kxk/Kya)^2 kappa^2))`), A56 (s with the unscaled FNOMIN), and the
+//! trail is multiplied by LFZO as TNO's dteval does. The versions differ in:
+//!
+//! - PAC2002 / MF 5.2: camber gamma_z = gamma LGAZ; Dr = Fz R0 ((QDZ6 + QDZ7 dfz) LRES +
+//!   (QDZ8 + QDZ9 dfz) gamma_z) LMUY cos(alpha); the trail multiplies the lateral force with
+//!   camber, `Mz = -t (Fy - SVyk) + Mzr + s Fx` (MF-Tyre 5.2 equation manual).
+//! - MF 6.1 / 6.2: pressure terms PPZ1 (trail) and PPZ2 (residual moment); QDZ10, QDZ11
+//!   (camber squared in Dr) with LKZC; the trail multiplies the lateral force at zero
+//!   camber, `Mz = -t Fy'(gamma = 0) + Mzr + s Fx` (eqs. 4.E71-4.E74): camber acts through Mzr.
+//!
+//! The trail and the residual moment fade at low speed (mfeval's reduction) and change sign
+//! when rolling backwards (cos(alpha') = sgn(Vx) cos(alpha), eq. 4.E6).
+
+use super::magic::{magic_cosine, nonzero, sgn0, sgn1, EPS};
+use super::params::{coefficients, Family, General, Load};
+use crate::tir::TirFile;
+use crate::TireError;
+
+coefficients! {
+    /// The aligning-moment coefficients of a property file.
+    struct AligningCoefficients {
+        qbz1: "QBZ1" = 0.0,
+        qbz2: "QBZ2" = 0.0,
+        qbz3: "QBZ3" = 0.0,
+        qbz4: "QBZ4" = 0.0,
+        qbz5: "QBZ5" = 0.0,
+        qbz9: "QBZ9" = 0.0,
+        qbz10: "QBZ10" = 0.0,
+        qcz1: "QCZ1" = 0.0,
+        qdz1: "QDZ1" = 0.0,
+        qdz2: "QDZ2" = 0.0,
+        qdz3: "QDZ3" = 0.0,
+        qdz4: "QDZ4" = 0.0,
+        qdz6: "QDZ6" = 0.0,
+        qdz7: "QDZ7" = 0.0,
+        qdz8: "QDZ8" = 0.0,
+        qdz9: "QDZ9" = 0.0,
+        qdz10: "QDZ10" = 0.0,
+        qdz11: "QDZ11" = 0.0,
+        qez1: "QEZ1" = 0.0,
+        qez2: "QEZ2" = 0.0,
+        qez3: "QEZ3" = 0.0,
+        qez4: "QEZ4" = 0.0,
+        qez5: "QEZ5" = 0.0,
+        qhz1: "QHZ1" = 0.0,
+        qhz2: "QHZ2" = 0.0,
+        qhz3: "QHZ3" = 0.0,
+        qhz4: "QHZ4" = 0.0,
+        ppz1: "PPZ1" = 0.0,
+        ppz2: "PPZ2" = 0.0,
+        ssz1: "SSZ1" = 0.0,
+        ssz2: "SSZ2" = 0.0,
+        ssz3: "SSZ3" = 0.0,
+        ssz4: "SSZ4" = 0.0,
+        ltr: "LTR" = 1.0,
+        lres: "LRES" = 1.0,
+        lgaz: "LGAZ" = 1.0,
+        lkzc: "LKZC" = 1.0,
+        ls: "LS" = 1.0,
+    }
+}
+
+/// The aligning-moment part of the model.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Aligning {
+    k: AligningCoefficients,
+    /// Camber scale: LGAZ for MF 5.2, 1 for MF 6.x.
+    lgaz: f64,
+    /// (1 - PPZ1 dpi), eq. A60.
+    trail_pressure: f64,
+    /// (1 + PPZ2 dpi), eq. 4.E47.
+    residual_pressure: f64,
+}
+
+/// What the aligning moment needs from the rest of an evaluation.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct AligningInput<'a> {
+    /// Load state.
+    pub(crate) load: &'a Load,
+    /// Slip angle in the file's convention, rad.
+    pub(crate) alpha: f64,
+    /// Longitudinal slip.
+    pub(crate) kappa: f64,
+    /// Camber, rad.
+    pub(crate) gamma: f64,
+    /// cos(alpha') = sgn(Vx) cos(alpha) (eq. 4.E6).
+    pub(crate) cos_alpha_prime: f64,
+    /// Low-speed fade of the trail and the residual moment.
+    pub(crate) w: f64,
+    /// Road friction multiplier (> 0).
+    pub(crate) mu: f64,
+    /// Cornering stiffness Kya at the actual camber, N/rad.
+    pub(crate) kya: f64,
+    /// Horizontal and vertical shifts of Fy0 at the actual camber (rad, N).
+    pub(crate) shy: f64,
+    /// Vertical shift of Fy0, N.
+    pub(crate) svy: f64,
+    /// By Cy of Fy0 at the actual camber (for Br, eq. 4.E45).
+    pub(crate) by_cy: f64,
+    /// The lateral force the pneumatic trail multiplies, N.
+    pub(crate) fy_trail: f64,
+    /// Combined slip: (Kxk, Fx, Fy) for the equivalent slip angles and s Fx; `None` for pure
+    /// slip (Mz0 of eq. 4.E31).
+    pub(crate) combined: Option<(f64, f64, f64)>,
+}
+
+impl Aligning {
+    /// Read the coefficients for a family of equations.
+    pub(crate) fn read(file: &TirFile, family: Family) -> Result<Self, TireError> {
+        let mut k = AligningCoefficients::read(file)?;
+        let lgaz = match family {
+            Family::Mf52 => {
+                // Not part of MF 5.2 / PAC2002.
+                k.qdz10 = 0.0;
+                k.qdz11 = 0.0;
+                k.lkzc = 1.0;
+                k.lgaz
+            }
+            Family::Mf6 => 1.0,
+        };
+        Ok(Self {
+            k,
+            lgaz,
+            trail_pressure: 1.0,
+            residual_pressure: 1.0,
+        })
+    }
+
+    /// Recompute the pressure factors for a normalised pressure change `dpi`.
+    pub(crate) fn set_pressure(&mut self, dpi: f64) {
+        self.trail_pressure = 1.0 - self.k.ppz1 * dpi;
+        self.residual_pressure = 1.0 + self.k.ppz2 * dpi;
+    }
+
+    /// Self-aligning moment Mz, N m (in the file's convention; ISO-W for TNO files).
+    #[inline]
+    pub(crate) fn moment(&self, general: &General, lmuy: f64, lky: f64, i: &AligningInput) -> f64 {
+        let k = &self.k;
+        let fz = i.load.fz;
+        let dfz = i.load.dfz;
+        let gz = i.gamma * self.lgaz;
+        let lmuy_star = nonzero(lmuy * i.mu, EPS);
+        // Shifts (eqs. 4.E34-4.E38).
+        let sht = k.qhz1 + k.qhz2 * dfz + (k.qhz3 + k.qhz4 * dfz) * gz;
+        let kya_prime = nonzero(i.kya + EPS * sgn1(i.kya), EPS);
+        let alpha_r = i.alpha + i.shy + i.svy / kya_prime;
+        let alpha_t = i.alpha + sht;
+        // Trail (eqs. A58, 4.E41, A60, 4.E44).
+        let bt = (k.qbz1 + k.qbz2 * dfz + k.qbz3 * dfz * dfz)
+            * (1.0 + k.qbz4 * gz + k.qbz5 * gz.abs())
+            * lky
+            / lmuy_star;
+        let ct = k.qcz1;
+        let dt = (k.qdz1 + k.qdz2 * dfz)
+            * self.trail_pressure
+            * (1.0 + k.qdz3 * gz + k.qdz4 * gz * gz)
+            * fz
+            * (general.r0 / general.fz0)
+            * k.ltr;
+        let et = ((k.qez1 + k.qez2 * dfz + k.qez3 * dfz * dfz)
+            * (1.0
+                + (k.qez4 + k.qez5 * gz)
+                    * std::f64::consts::FRAC_2_PI
+                    * (bt * ct * alpha_t).atan()))
+        .min(1.0);
+        // Residual moment (eqs. 4.E45-4.E47).
+        let br = k.qbz9 * lky / lmuy_star + k.qbz10 * i.by_cy;
+        let dr = fz
+            * general.r0
+            * ((k.qdz6 + k.qdz7 * dfz) * k.lres
+                + ((k.qdz8 + k.qdz9 * dfz) * self.residual_pressure
+                    + (k.qdz10 + k.qdz11 * dfz) * gz.abs())
+                    * gz
+                    * k.lkzc)
+            * lmuy_star
+            * i.cos_alpha_prime;
+        // Equivalent slip angles and the moment arm of Fx (eqs. A54-A56).
+        let (alpha_r_eq, alpha_t_eq, s_fx) = match i.combined {
+            None => (alpha_r, alpha_t, 0.0),
+            Some((kxk, fx, fy)) => {
+                let ratio = kxk / kya_prime * i.kappa;
+                let r2 = ratio * ratio;
+                let eq = |a: f64| (a.tan().powi(2) + r2).sqrt().atan() * sgn0(a);
+                let s = general.r0
+                    * (k.ssz1 + k.ssz2 * (fy / general.fnomin) + (k.ssz3 + k.ssz4 * dfz) * gz)
+                    * k.ls;
+                (eq(alpha_r), eq(alpha_t), s * fx)
+            }
+        };
+        let mzr = dr * (br * alpha_r_eq).atan().cos() * i.w;
+        let t = dt * magic_cosine(ct, bt, et, alpha_t_eq) * i.cos_alpha_prime * general.lfzo * i.w;
+        -t * i.fy_trail + mzr + s_fx
+    }
+}
