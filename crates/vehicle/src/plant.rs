@@ -1,0 +1,690 @@
+//! The plant: a four-wheel vehicle with planar motion, roll and pitch of the sprung mass,
+//! four wheel spins, transient tire slip and lagged actuators, integrated with RK4 at a
+//! fixed step.
+//!
+//! # Equations (ISO 8855 axes, body frame at the CG)
+//!
+//! - Planar: `m (dv_x/dt - r v_y) = sum Fx_b - D + F_grade,x`,
+//!   `m (dv_y/dt + r v_x) = sum Fy_b + F_grade,y`, `I_z dr/dt = sum (x_i Fy_b,i - y_i Fx_b,i +
+//!   Mz_i)`, where `Fx_b, Fy_b` are the tire forces rotated by the road-wheel angle and `D` the
+//!   aerodynamic drag.
+//! - Roll (positive: left side up): `I_phi phi'' = m_s h_phi (a_y + g sin phi) - K_phi phi -
+//!   C_phi phi'`, with `h_phi` the sprung CG height above the roll axis.
+//! - Pitch (positive: nose down): `I_theta theta'' = -m_s h_theta a_x + m_s g h_theta sin theta
+//!   - K_theta theta - C_theta theta'`.
+//! - Normal loads: static share, aerodynamic downforce, and per axle the load transfer
+//!   carried by the suspension moments (`K theta + C theta'` over the wheelbase,
+//!   `K_phi,i phi + C_phi,i phi'` over the track, split front/rear by the roll-stiffness
+//!   share), by the roll-centre / pitch-centre geometry (`m_s,i h_rc,i a_y / t_i`) and by the
+//!   unsprung masses. In steady state the totals are the textbook `m a_x h / L` and
+//!   `m a_y h / t`. The accelerations in the geometric terms pass a first-order lag of
+//!   [`LOAD_TRANSFER_LAG_S`], which keeps the equations explicit (no algebraic loop). A wheel
+//!   whose load would be negative has lifted: Fz = 0.
+//! - Wheels: `I_w dOmega/dt = T_drive - T_brake - Fx R_l + My`, with the loaded radius `R_l`
+//!   as Fx's lever and the effective rolling radius `R_e` in the slip.
+//! - Brakes: the brake torque opposes the spin. A wheel at rest is held with up to the
+//!   brake torque (static friction); a step that would reverse a braked wheel's spin ends
+//!   with the wheel locked (`Omega = 0`), so a locked wheel stays locked without chattering
+//!   and the brakes never drive a wheel backwards.
+//! - Tires: transient slip ([`yawlab_tire::transient`]) with the tire's relaxation lengths;
+//!   below VXLOW the relaxation speed is raised to VXLOW (the tire then acts as a damped
+//!   carcass spring, which lets a stopped car settle instead of oscillating) and the slip
+//!   states are limited to the slip of the peak force (the carcass cannot deflect past
+//!   sliding).
+//! - Actuators: first-order lags on drive and brake torque, clamped to their limits; an open
+//!   differential gives both wheels of an axle the mean of their commands.
+//!
+//! Not modelled: suspension kinematics (roll steer, camber change), vertical tire dynamics,
+//! steering compliance. The roll and pitch angles only carry the load transfer.
+
+use yawlab_tire::slip::rolling_direction;
+use yawlab_tire::transient::{relaxation_speed_mps, TransientSlip};
+use yawlab_tire::{SlipMode, Tire, TireInput, TireModel};
+
+use crate::corner::{FL, FR, RL, RR};
+use crate::input::VehicleInput;
+use crate::output::{VehicleOutputs, WheelOutputs};
+use crate::params::{DrivenAxles, PowertrainKind, SlipDynamicsParam, VehicleParams};
+use crate::road::Road;
+use crate::state::{VehicleState, STATE_LEN};
+use crate::VehicleError;
+
+/// Standard gravity, m/s^2.
+pub const GRAVITY_MPS2: f64 = 9.806_65;
+
+/// Lag of the accelerations that drive the geometric and unsprung load transfer, s.
+pub const LOAD_TRANSFER_LAG_S: f64 = 0.02;
+
+/// Default fixed step of the plant, s (1 kHz).
+pub const DEFAULT_STEP_S: f64 = 1e-3;
+
+/// Constants derived once from the parameters.
+#[derive(Clone, Debug)]
+struct Derived {
+    lf_m: f64,
+    lr_m: f64,
+    /// Wheel positions relative to the CG in the body frame (x, y), m.
+    position_m: [(f64, f64); 4],
+    /// Half tracks, m: front, rear.
+    half_track_m: [f64; 2],
+    static_load_n: [f64; 4],
+    sprung_mass_kg: f64,
+    /// Sprung CG height above the roll axis, m.
+    roll_arm_m: f64,
+    /// Sprung CG height above the pitch centre, m.
+    pitch_arm_m: f64,
+    /// Unsprung CG height (the wheel centre), m.
+    unsprung_height_m: f64,
+    /// Per wheel: is it driven, and its brake limit, N*m.
+    driven: [bool; 4],
+    brake_max_nm: [f64; 4],
+    /// Camber of each wheel in ISO-W (positive rotating about +x), rad.
+    camber_rad: [f64; 4],
+    /// Rolling resistance coefficient added for tires whose file has none.
+    rolling_resistance_fallback: [f64; 4],
+}
+
+/// A vehicle: parameters, its four tires (mounted on their sides) and derived constants.
+#[derive(Clone, Debug)]
+pub struct Vehicle {
+    params: VehicleParams,
+    tires: [Tire; 4],
+    derived: Derived,
+}
+
+/// Per-step commands after clamping and powertrain distribution.
+#[derive(Clone, Copy, Debug)]
+struct Commands {
+    steer_rad: [f64; 4],
+    mean_steer_rad: f64,
+    drive_nm: [f64; 4],
+    brake_nm: [f64; 4],
+}
+
+/// Everything one evaluation of the equations produces.
+struct Evaluation {
+    rates: [f64; STATE_LEN],
+    outputs: VehicleOutputs,
+    /// Torque on each wheel other than the brake, N*m (for the static brake hold).
+    wheel_torque_nm: [f64; 4],
+}
+
+impl Vehicle {
+    /// Build a vehicle from validated parameters and its front and rear tires (as loaded;
+    /// they are mounted on the left and right here).
+    pub fn new(params: VehicleParams, front: Tire, rear: Tire) -> Result<Self, VehicleError> {
+        crate::validate::validate(&params, &params.name)?;
+        let derived = derive(&params, &front, &rear);
+        use yawlab_tire::Side;
+        let tires = [
+            front.clone().mounted_on(Side::Left),
+            front.mounted_on(Side::Right),
+            rear.clone().mounted_on(Side::Left),
+            rear.mounted_on(Side::Right),
+        ];
+        let mut v = Self {
+            params,
+            tires,
+            derived,
+        };
+        for i in 0..4 {
+            let tire = &v.tires[i];
+            let probe = tire.forces(&TireInput {
+                fz_n: tire.nominal_load_n(),
+                vx_mps: 20.0,
+                ..TireInput::default()
+            });
+            if probe.my_nm == 0.0 {
+                v.derived.rolling_resistance_fallback[i] =
+                    v.params.tires.rolling_resistance_fallback;
+            }
+        }
+        Ok(v)
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &VehicleParams {
+        &self.params
+    }
+
+    /// The tire of a corner (0 FL, 1 FR, 2 RL, 3 RR), mounted on its side.
+    pub fn tire(&self, corner: usize) -> &Tire {
+        &self.tires[corner]
+    }
+
+    /// Static normal loads on a flat road at rest, N (FL, FR, RL, RR).
+    pub fn static_loads_n(&self) -> [f64; 4] {
+        self.derived.static_load_n
+    }
+
+    /// Distance from the CG to the front axle, m.
+    pub fn cg_to_front_axle_m(&self) -> f64 {
+        self.derived.lf_m
+    }
+
+    /// Wheel positions relative to the CG in the body frame, (x, y) in m.
+    pub fn wheel_positions_m(&self) -> [(f64, f64); 4] {
+        self.derived.position_m
+    }
+
+    /// A state driving straight at `speed_mps` along `yaw_rad` from (x, y), wheels rolling
+    /// freely, suspension at rest, tire slips zero.
+    pub fn initial_state(&self, speed_mps: f64, x_m: f64, y_m: f64, yaw_rad: f64) -> VehicleState {
+        let mut s = VehicleState {
+            x_m,
+            y_m,
+            yaw_rad,
+            vx_mps: speed_mps,
+            ..VehicleState::default()
+        };
+        for i in 0..4 {
+            let fz = self.derived.static_load_n[i];
+            let omega_guess = speed_mps / self.tires[i].unloaded_radius_m();
+            let re = self.tires[i].effective_rolling_radius_m(fz, omega_guess);
+            s.wheel_speed_radps[i] = speed_mps / re;
+        }
+        s
+    }
+
+    /// Advance `state` by one step of `dt_s` with the inputs held (RK4, then the brake lock
+    /// and low-speed slip limits). Allocates nothing.
+    pub fn step(&self, state: &mut VehicleState, input: &VehicleInput, road: &Road, dt_s: f64) {
+        let cmd = self.commands(input);
+        let mut start = *state;
+        // Actuators without lag follow their command at once.
+        if self.params.powertrain.time_constant_s <= 0.0 {
+            start.drive_torque_nm = cmd.drive_nm;
+        }
+        if self.params.brakes.time_constant_s <= 0.0 {
+            start.brake_torque_nm = cmd.brake_nm;
+        }
+        let x0 = start.to_array();
+        let t0 = start.time_s;
+        let k1 = self.evaluate(&start, &cmd, road).rates;
+        let s2 = VehicleState::from_array(&axpy(&x0, &k1, 0.5 * dt_s), t0 + 0.5 * dt_s);
+        let k2 = self.evaluate(&s2, &cmd, road).rates;
+        let s3 = VehicleState::from_array(&axpy(&x0, &k2, 0.5 * dt_s), t0 + 0.5 * dt_s);
+        let k3 = self.evaluate(&s3, &cmd, road).rates;
+        let s4 = VehicleState::from_array(&axpy(&x0, &k3, dt_s), t0 + dt_s);
+        let k4 = self.evaluate(&s4, &cmd, road).rates;
+        let mut x1 = x0;
+        for j in 0..STATE_LEN {
+            x1[j] += dt_s / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+        }
+        let mut next = VehicleState::from_array(&x1, t0 + dt_s);
+        // Brakes never reverse a wheel: a braked wheel whose spin changed sign is locked.
+        for i in 0..4 {
+            let (w0, w1) = (start.wheel_speed_radps[i], next.wheel_speed_radps[i]);
+            let reversed = w0 * w1 < 0.0;
+            // Started locked and moved: it may only if the other torques beat the brake.
+            let broke_free = w0 == 0.0 && w1 != 0.0;
+            if start.brake_torque_nm[i] > 0.0
+                && (reversed
+                    || broke_free && {
+                        let e = self.evaluate(&next.with_wheel_locked(i), &cmd, road);
+                        e.wheel_torque_nm[i].abs() <= next.brake_torque_nm[i]
+                    })
+            {
+                next.wheel_speed_radps[i] = 0.0;
+            }
+            if self.params.brakes.time_constant_s <= 0.0 {
+                next.brake_torque_nm[i] = cmd.brake_nm[i];
+            }
+            if self.params.powertrain.time_constant_s <= 0.0 {
+                next.drive_torque_nm[i] = cmd.drive_nm[i];
+            }
+        }
+        self.limit_slip_at_low_speed(&mut next);
+        *state = next;
+    }
+
+    /// Advance many vehicles (same parameters and road) by one step each: `states[i]` with
+    /// `inputs[i]`. The lengths must match (extra entries of the longer slice are ignored).
+    pub fn step_batch(
+        &self,
+        states: &mut [VehicleState],
+        inputs: &[VehicleInput],
+        road: &Road,
+        dt_s: f64,
+    ) {
+        for (s, u) in states.iter_mut().zip(inputs) {
+            self.step(s, u, road, dt_s);
+        }
+    }
+
+    /// The signals at a state with the given inputs (forces, loads, accelerations, ...).
+    pub fn outputs(
+        &self,
+        state: &VehicleState,
+        input: &VehicleInput,
+        road: &Road,
+    ) -> VehicleOutputs {
+        let cmd = self.commands(input);
+        self.evaluate(state, &cmd, road).outputs
+    }
+
+    /// Time derivative of the integrated states at a state with given inputs, in the order
+    /// of [`VehicleState::to_array`] (for linearisation by finite differences).
+    pub fn state_derivative(
+        &self,
+        state: &VehicleState,
+        input: &VehicleInput,
+        road: &Road,
+    ) -> [f64; STATE_LEN] {
+        let cmd = self.commands(input);
+        self.evaluate(state, &cmd, road).rates
+    }
+
+    /// Kinetic energy of the vehicle (translation, yaw, roll, pitch, wheel spin), J.
+    pub fn kinetic_energy_j(&self, s: &VehicleState) -> f64 {
+        let p = &self.params;
+        let translation = 0.5 * p.mass.mass_kg * (s.vx_mps * s.vx_mps + s.vy_mps * s.vy_mps);
+        let yaw = 0.5 * p.mass.yaw_inertia_kgm2 * s.yaw_rate_radps * s.yaw_rate_radps;
+        let roll = 0.5 * p.mass.roll_inertia_kgm2 * s.roll_rate_radps * s.roll_rate_radps;
+        let pitch = 0.5 * p.mass.pitch_inertia_kgm2 * s.pitch_rate_radps * s.pitch_rate_radps;
+        let wheels: f64 = s
+            .wheel_speed_radps
+            .iter()
+            .map(|w| 0.5 * p.wheels.spin_inertia_kgm2 * w * w)
+            .sum();
+        translation + yaw + roll + pitch + wheels
+    }
+
+    /// Energy stored in the roll and pitch springs less the work gravity does as the sprung
+    /// CG swings out, J (zero at rest).
+    pub fn suspension_energy_j(&self, s: &VehicleState) -> f64 {
+        let p = &self.params.suspension;
+        let d = &self.derived;
+        let ms_g = d.sprung_mass_kg * GRAVITY_MPS2;
+        0.5 * p.roll_stiffness_nm_per_rad * s.roll_rad * s.roll_rad
+            + 0.5 * p.pitch_stiffness_nm_per_rad * s.pitch_rad * s.pitch_rad
+            - ms_g * d.roll_arm_m * (1.0 - s.roll_rad.cos())
+            - ms_g * d.pitch_arm_m * (1.0 - s.pitch_rad.cos())
+    }
+
+    /// Clamp and distribute the commands, and turn the steering into road-wheel angles.
+    fn commands(&self, u: &VehicleInput) -> Commands {
+        let p = &self.params;
+        let max_steer = p.steering.max_road_wheel_angle_rad;
+        let driver = finite_or_zero(u.steering_wheel_angle_rad) / p.steering.ratio;
+        let mean = (driver.clamp(-max_steer, max_steer) + finite_or_zero(u.steer_addition_rad))
+            .clamp(-max_steer, max_steer);
+        let (left, right) = ackermann(
+            mean,
+            p.geometry.wheelbase_m,
+            p.geometry.track_front_m,
+            p.steering.ackermann,
+        );
+        let t_max = p.powertrain.max_wheel_torque_nm;
+        let mut drive = [0.0; 4];
+        for ((d, &driven), &command) in drive
+            .iter_mut()
+            .zip(&self.derived.driven)
+            .zip(&u.drive_torque_nm)
+        {
+            if driven {
+                *d = finite_or_zero(command).clamp(-t_max, t_max);
+            }
+        }
+        if p.powertrain.kind == PowertrainKind::OpenDifferential {
+            for (l, r) in [(FL, FR), (RL, RR)] {
+                let mean = 0.5 * (drive[l] + drive[r]);
+                drive[l] = mean;
+                drive[r] = mean;
+            }
+        }
+        let mut brake = [0.0; 4];
+        for ((b, &max), &command) in brake
+            .iter_mut()
+            .zip(&self.derived.brake_max_nm)
+            .zip(&u.brake_torque_nm)
+        {
+            *b = finite_or_zero(command).clamp(0.0, max);
+        }
+        Commands {
+            steer_rad: [left, right, 0.0, 0.0],
+            mean_steer_rad: mean,
+            drive_nm: drive,
+            brake_nm: brake,
+        }
+    }
+
+    /// The equations of motion at one state.
+    fn evaluate(&self, s: &VehicleState, cmd: &Commands, road: &Road) -> Evaluation {
+        let p = &self.params;
+        let d = &self.derived;
+        let m = p.mass.mass_kg;
+        let (sin_yaw, cos_yaw) = s.yaw_rad.sin_cos();
+
+        // Aerodynamics.
+        let q = 0.5 * p.aero.air_density_kg_per_m3 * s.vx_mps * s.vx_mps;
+        let drag = q * p.aero.drag_area_m2;
+        let drag_x = -drag * s.vx_mps.signum();
+        let downforce = q * p.aero.downforce_area_m2;
+        let downforce_axle = [
+            downforce * p.aero.downforce_front_share,
+            downforce * (1.0 - p.aero.downforce_front_share),
+        ];
+        // Grade along world x: gravity's components in the body frame.
+        let (sin_grade, cos_grade) = road.grade_rad.sin_cos();
+        let grade_x = -m * GRAVITY_MPS2 * sin_grade * cos_yaw;
+        let grade_y = m * GRAVITY_MPS2 * sin_grade * sin_yaw;
+
+        // Normal loads.
+        let sus = &p.suspension;
+        let ms = d.sprung_mass_kg;
+        let mu_wheel = p.wheels.unsprung_mass_kg;
+        let ax_l = s.load_transfer_ax_mps2;
+        let ay_l = s.load_transfer_ay_mps2;
+        let pitch_moment = sus.pitch_stiffness_nm_per_rad * s.pitch_rad
+            + sus.pitch_damping_nms_per_rad * s.pitch_rate_radps;
+        let longitudinal = (pitch_moment
+            - (ms * sus.pitch_centre_height_m + 4.0 * mu_wheel * d.unsprung_height_m) * ax_l
+            + drag * s.vx_mps.signum() * p.aero.drag_height_m)
+            / p.geometry.wheelbase_m;
+        let roll_moment = sus.roll_stiffness_nm_per_rad * s.roll_rad
+            + sus.roll_damping_nms_per_rad * s.roll_rate_radps;
+        let share = [
+            sus.roll_stiffness_front_share,
+            1.0 - sus.roll_stiffness_front_share,
+        ];
+        let ms_axle = [
+            ms * d.lr_m / p.geometry.wheelbase_m,
+            ms * d.lf_m / p.geometry.wheelbase_m,
+        ];
+        let rc = [
+            sus.roll_centre_height_front_m,
+            sus.roll_centre_height_rear_m,
+        ];
+        let mut fz = [0.0; 4];
+        for axle in 0..2 {
+            let lateral = (share[axle] * roll_moment
+                + (ms_axle[axle] * rc[axle] + 2.0 * mu_wheel * d.unsprung_height_m) * ay_l)
+                / (2.0 * d.half_track_m[axle]);
+            let long = if axle == 0 {
+                longitudinal
+            } else {
+                -longitudinal
+            };
+            let (left, right) = (2 * axle, 2 * axle + 1);
+            let base_l = d.static_load_n[left] * cos_grade + 0.5 * (downforce_axle[axle] + long);
+            let base_r = d.static_load_n[right] * cos_grade + 0.5 * (downforce_axle[axle] + long);
+            fz[left] = (base_l - lateral).max(0.0);
+            fz[right] = (base_r + lateral).max(0.0);
+        }
+
+        // Tires.
+        let mut rates = [0.0; STATE_LEN];
+        let mut wheels = WheelOutputs::default();
+        let mut sum_fx = 0.0;
+        let mut sum_fy = 0.0;
+        let mut sum_mz = 0.0;
+        let mut wheel_torque = [0.0; 4];
+        let relax = p.tires.slip_dynamics == SlipDynamicsParam::Relaxation;
+        for i in 0..4 {
+            let tire = &self.tires[i];
+            let (xi, yi) = d.position_m[i];
+            let (sin_d, cos_d) = cmd.steer_rad[i].sin_cos();
+            let vbx = s.vx_mps - s.yaw_rate_radps * yi;
+            let vby = s.vy_mps + s.yaw_rate_radps * xi;
+            let vcx = vbx * cos_d + vby * sin_d;
+            let vcy = -vbx * sin_d + vby * cos_d;
+            let omega = s.wheel_speed_radps[i];
+            let re = tire.effective_rolling_radius_m(fz[i], omega);
+            let vsx = vcx - omega * re;
+            let vx_low = tire.low_speed_threshold_mps();
+            let (kappa, alpha) = if relax {
+                s.tire_slip[i].slip()
+            } else {
+                let den = vcx.abs().max(vx_low);
+                (-vsx / den, (vcy / den).atan())
+            };
+            let world_x = s.x_m + xi * cos_yaw - yi * sin_yaw;
+            let world_y = s.y_m + xi * sin_yaw + yi * cos_yaw;
+            let mu = road.mu_at(world_x, world_y);
+            let f = tire.evaluate(
+                &TireInput {
+                    fz_n: fz[i],
+                    kappa,
+                    alpha_rad: alpha,
+                    gamma_rad: d.camber_rad[i],
+                    vx_mps: vcx,
+                    mu,
+                },
+                SlipMode::Combined,
+            );
+            let my = f.my_nm
+                - d.rolling_resistance_fallback[i] * fz[i] * re * rolling_direction(vcx, vx_low);
+            // Body-frame forces and yaw moment.
+            let fxb = f.fx_n * cos_d - f.fy_n * sin_d;
+            let fyb = f.fx_n * sin_d + f.fy_n * cos_d;
+            sum_fx += fxb;
+            sum_fy += fyb;
+            sum_mz += xi * fyb - yi * fxb + f.mz_nm;
+
+            // Wheel spin.
+            let kz = tire.vertical_stiffness_n_per_m();
+            let r0 = tire.unloaded_radius_m();
+            let loaded = if kz > 0.0 {
+                (r0 - fz[i] / kz).max(0.8 * r0)
+            } else {
+                re
+            };
+            let other = s.drive_torque_nm[i] - f.fx_n * loaded + my;
+            let t_brake = s.brake_torque_nm[i].max(0.0);
+            let brake = if omega > 0.0 {
+                -t_brake
+            } else if omega < 0.0 {
+                t_brake
+            } else {
+                -other.clamp(-t_brake, t_brake)
+            };
+            wheel_torque[i] = other;
+            rates[10 + i] = (other + brake) / p.wheels.spin_inertia_kgm2;
+
+            // Transient slip, with the low-speed raised relaxation speed.
+            if relax {
+                // Lengths at no less than a quarter of the static load: a lifting wheel
+                // would otherwise relax faster than the step can follow.
+                let lengths = tire.relaxation_lengths(fz[i].max(0.25 * d.static_load_n[i]));
+                let v_relax = relaxation_speed_mps(vcx, vx_low);
+                let rate = s.tire_slip[i].derivative_with_speed(vsx, vcy, v_relax, &lengths);
+                rates[14 + i] = rate.kappa;
+                rates[18 + i] = rate.tan_alpha;
+            }
+            // Actuator lags.
+            let tau_d = p.powertrain.time_constant_s;
+            if tau_d > 0.0 {
+                rates[22 + i] = (cmd.drive_nm[i] - s.drive_torque_nm[i]) / tau_d;
+            }
+            let tau_b = p.brakes.time_constant_s;
+            if tau_b > 0.0 {
+                rates[26 + i] = (cmd.brake_nm[i] - s.brake_torque_nm[i]) / tau_b;
+            }
+
+            wheels.steer_angle_rad[i] = cmd.steer_rad[i];
+            wheels.speed_radps[i] = omega;
+            wheels.kappa[i] = kappa;
+            wheels.alpha_rad[i] = alpha;
+            wheels.fz_n[i] = fz[i];
+            wheels.fx_n[i] = f.fx_n;
+            wheels.fy_n[i] = f.fy_n;
+            wheels.mz_nm[i] = f.mz_nm;
+            wheels.mu[i] = mu;
+            wheels.drive_torque_nm[i] = s.drive_torque_nm[i];
+            wheels.brake_torque_nm[i] = brake;
+        }
+
+        // Planar motion.
+        let ax = (sum_fx + drag_x + grade_x) / m;
+        let ay = (sum_fy + grade_y) / m;
+        let yaw_acc = sum_mz / p.mass.yaw_inertia_kgm2;
+        rates[0] = s.vx_mps * cos_yaw - s.vy_mps * sin_yaw;
+        rates[1] = s.vx_mps * sin_yaw + s.vy_mps * cos_yaw;
+        rates[2] = s.yaw_rate_radps;
+        rates[3] = ax + s.yaw_rate_radps * s.vy_mps;
+        rates[4] = ay - s.yaw_rate_radps * s.vx_mps;
+        rates[5] = yaw_acc;
+        // Roll and pitch of the sprung mass.
+        let g = GRAVITY_MPS2;
+        rates[6] = s.roll_rate_radps;
+        rates[7] = (ms * d.roll_arm_m * (ay * s.roll_rad.cos() + g * s.roll_rad.sin())
+            - roll_moment)
+            / p.mass.roll_inertia_kgm2;
+        rates[8] = s.pitch_rate_radps;
+        rates[9] = (-ms * d.pitch_arm_m * ax * s.pitch_rad.cos()
+            + ms * g * d.pitch_arm_m * s.pitch_rad.sin()
+            - pitch_moment)
+            / p.mass.pitch_inertia_kgm2;
+        rates[30] = (ax - ax_l) / LOAD_TRANSFER_LAG_S;
+        rates[31] = (ay - ay_l) / LOAD_TRANSFER_LAG_S;
+
+        let outputs = VehicleOutputs {
+            time_s: s.time_s,
+            x_m: s.x_m,
+            y_m: s.y_m,
+            yaw_rad: s.yaw_rad,
+            vx_mps: s.vx_mps,
+            vy_mps: s.vy_mps,
+            speed_mps: s.speed_mps(),
+            yaw_rate_radps: s.yaw_rate_radps,
+            yaw_acceleration_radps2: yaw_acc,
+            sideslip_rad: s.sideslip_rad(),
+            ax_mps2: ax,
+            ay_mps2: ay,
+            roll_rad: s.roll_rad,
+            pitch_rad: s.pitch_rad,
+            road_wheel_angle_rad: cmd.mean_steer_rad,
+            drag_n: drag,
+            wheels,
+        };
+        Evaluation {
+            rates,
+            outputs,
+            wheel_torque_nm: wheel_torque,
+        }
+    }
+
+    /// Below VXLOW the carcass cannot deflect past sliding: limit each transient slip to
+    /// the slip at which the linear force would reach the peak.
+    fn limit_slip_at_low_speed(&self, s: &mut VehicleState) {
+        if self.params.tires.slip_dynamics != SlipDynamicsParam::Relaxation {
+            return;
+        }
+        for i in 0..4 {
+            let tire = &self.tires[i];
+            // Forward speed of the wheel centre (steer neglected: only the size matters).
+            let vcx = s.vx_mps - s.yaw_rate_radps * self.derived.position_m[i].1;
+            if vcx.abs() >= tire.low_speed_threshold_mps() {
+                continue;
+            }
+            let fz = self.derived.static_load_n[i];
+            let k = tire.slip_stiffness(fz);
+            let peak = tire.peak_friction(fz);
+            let kappa_max = if k.longitudinal_n > 0.0 {
+                peak.mu_x * fz / k.longitudinal_n
+            } else {
+                0.0
+            };
+            let tan_alpha_max = if k.cornering_n_per_rad > 0.0 {
+                peak.mu_y * fz / k.cornering_n_per_rad
+            } else {
+                0.0
+            };
+            let t: &mut TransientSlip = &mut s.tire_slip[i];
+            t.kappa = t.kappa.clamp(-kappa_max, kappa_max);
+            t.tan_alpha = t.tan_alpha.clamp(-tan_alpha_max, tan_alpha_max);
+        }
+    }
+}
+
+impl VehicleState {
+    /// The same state with one wheel's spin set to zero.
+    fn with_wheel_locked(&self, i: usize) -> Self {
+        let mut s = *self;
+        s.wheel_speed_radps[i] = 0.0;
+        s
+    }
+}
+
+/// Road-wheel angles (left, right) for a mean angle: `ackermann` = 1 gives the ideal
+/// Ackermann angles about the rear axle, 0 parallel steer.
+fn ackermann(mean_rad: f64, wheelbase_m: f64, track_m: f64, ackermann: f64) -> (f64, f64) {
+    let t = mean_rad.tan();
+    let half = 0.5 * track_m;
+    let ideal_left = (wheelbase_m * t / (wheelbase_m - half * t)).atan();
+    let ideal_right = (wheelbase_m * t / (wheelbase_m + half * t)).atan();
+    (
+        mean_rad + ackermann * (ideal_left - mean_rad),
+        mean_rad + ackermann * (ideal_right - mean_rad),
+    )
+}
+
+fn finite_or_zero(v: f64) -> f64 {
+    if v.is_finite() {
+        v
+    } else {
+        0.0
+    }
+}
+
+fn axpy(x: &[f64; STATE_LEN], k: &[f64; STATE_LEN], h: f64) -> [f64; STATE_LEN] {
+    let mut out = *x;
+    for j in 0..STATE_LEN {
+        out[j] += h * k[j];
+    }
+    out
+}
+
+fn derive(p: &VehicleParams, front: &Tire, rear: &Tire) -> Derived {
+    let g = &p.geometry;
+    let lr = g.cg_to_rear_axle_m;
+    let lf = g.wheelbase_m - lr;
+    let m = p.mass.mass_kg;
+    let front_each = m * GRAVITY_MPS2 * lr / g.wheelbase_m / 2.0;
+    let rear_each = m * GRAVITY_MPS2 * lf / g.wheelbase_m / 2.0;
+    let unsprung = p.wheels.unsprung_mass_kg;
+    let sprung = m - 4.0 * unsprung;
+    let unsprung_height = 0.5 * (front.unloaded_radius_m() + rear.unloaded_radius_m());
+    let sprung_height = (m * g.cg_height_m - 4.0 * unsprung * unsprung_height) / sprung;
+    let s = &p.suspension;
+    let roll_axis_height = s.roll_centre_height_front_m * lr / g.wheelbase_m
+        + s.roll_centre_height_rear_m * lf / g.wheelbase_m;
+    let driven = match p.powertrain.driven {
+        DrivenAxles::Front => [true, true, false, false],
+        DrivenAxles::Rear => [false, false, true, true],
+        DrivenAxles::All => [true; 4],
+    };
+    let w = &p.wheels;
+    Derived {
+        lf_m: lf,
+        lr_m: lr,
+        position_m: [
+            (lf, 0.5 * g.track_front_m),
+            (lf, -0.5 * g.track_front_m),
+            (-lr, 0.5 * g.track_rear_m),
+            (-lr, -0.5 * g.track_rear_m),
+        ],
+        half_track_m: [0.5 * g.track_front_m, 0.5 * g.track_rear_m],
+        static_load_n: [front_each, front_each, rear_each, rear_each],
+        sprung_mass_kg: sprung,
+        roll_arm_m: sprung_height - roll_axis_height,
+        pitch_arm_m: sprung_height - s.pitch_centre_height_m,
+        unsprung_height_m: unsprung_height,
+        driven,
+        brake_max_nm: [
+            p.brakes.max_torque_front_nm,
+            p.brakes.max_torque_front_nm,
+            p.brakes.max_torque_rear_nm,
+            p.brakes.max_torque_rear_nm,
+        ],
+        // Top outward: left wheels lean to +y (negative ISO rotation about x), right to -y.
+        camber_rad: [
+            -w.static_camber_front_rad,
+            w.static_camber_front_rad,
+            -w.static_camber_rear_rad,
+            w.static_camber_rear_rad,
+        ],
+        rolling_resistance_fallback: [0.0; 4],
+    }
+}
