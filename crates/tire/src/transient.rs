@@ -54,8 +54,8 @@ impl TransientSlip {
         self.derivative_with_speed(slip.vsx_mps, slip.vsy_mps, vx_mps.abs(), lengths)
     }
 
-    /// Time derivative of the states, 1/s, with the relaxation speed given explicitly
-    /// (`|V_cx|`, or [`relaxation_speed_mps`] for the low-speed damped form), m/s.
+    /// Time derivative of the states, 1/s, with the relaxation speed (normally `|V_cx|`)
+    /// given explicitly, m/s.
     #[inline]
     pub fn derivative_with_speed(
         &self,
@@ -94,17 +94,6 @@ impl TransientSlip {
         self.kappa = self.kappa.clamp(-max_slip, max_slip);
         self.tan_alpha = self.tan_alpha.clamp(-max_slip, max_slip);
     }
-}
-
-/// Relaxation speed with low-speed damping, m/s: `|V_cx|` raised towards `vx_low_mps` as the
-/// speed falls below it (`|V_cx| + (1 - f) * VXLOW`, `f` the low-speed fade of
-/// [`crate::slip::low_speed_factor`]). At standstill the transient slip then behaves as a
-/// carcass spring in series with a damper (`K / sigma` and `K / VXLOW`), so a stopped
-/// vehicle settles instead of oscillating on its undamped tire springs, and in steady state
-/// the slip equals the floored-denominator slip of [`crate::slip::steady_slip`].
-pub fn relaxation_speed_mps(vx_mps: f64, vx_low_mps: f64) -> f64 {
-    let fade = crate::slip::low_speed_factor(vx_mps, vx_low_mps);
-    vx_mps.abs() + (1.0 - fade) * vx_low_mps.max(crate::slip::MIN_LOW_SPEED_MPS)
 }
 
 /// Exact solution over `dt` of `dx/dt = b - a x` with constant `a >= 0`, `b`.

@@ -24,21 +24,26 @@
 //!   as Fx's lever and the effective rolling radius `R_e` in the slip.
 //! - Brakes: the brake torque opposes the spin. A wheel at rest is held with up to the
 //!   brake torque (static friction); a step that would reverse a braked wheel's spin ends
-//!   with the wheel locked (`Omega = 0`), so a locked wheel stays locked without chattering
-//!   and the brakes never drive a wheel backwards.
-//! - Tires: transient slip ([`yawlab_tire::transient`]) with the tire's relaxation lengths;
-//!   below VXLOW the relaxation speed is raised to VXLOW (the tire then acts as a damped
-//!   carcass spring, which lets a stopped car settle instead of oscillating) and the slip
-//!   states are limited to the slip of the peak force (the carcass cannot deflect past
-//!   sliding).
+//!   with the wheel locked (`Omega = 0`), so the brakes never drive a wheel backwards.
+//! - Tires: transient slip ([`yawlab_tire::transient`]) with the tire's relaxation lengths.
+//!   At standstill the slip states integrate the slip displacement, so each tire is a
+//!   carcass spring (`K / sigma`) that holds a parked car on a grade. Below VXLOW a damper
+//!   fades in beside that spring (damping ratio [`LOW_SPEED_DAMPING_RATIO`] of the corner
+//!   mass, `F -= c V_s`), so a stopped car settles instead of oscillating on undamped tire
+//!   springs, and the slip states are limited to the slip at which the linear force reaches
+//!   the peak (the carcass cannot deflect past sliding, so the spring does not wind up while
+//!   a locked wheel slides to a stop). The damping is sized for steps up to ~2 ms.
+//! - Brake lock: a braked wheel that would stop within a step and that its brake can hold
+//!   is locked at the start of the step, so the RK4 stages see the static hold.
 //! - Actuators: first-order lags on drive and brake torque, clamped to their limits; an open
 //!   differential gives both wheels of an axle the mean of their commands.
 //!
 //! Not modelled: suspension kinematics (roll steer, camber change), vertical tire dynamics,
 //! steering compliance. The roll and pitch angles only carry the load transfer.
 
+use yawlab_tire::slip::low_speed_factor;
 use yawlab_tire::slip::rolling_direction;
-use yawlab_tire::transient::{relaxation_speed_mps, TransientSlip};
+use yawlab_tire::transient::TransientSlip;
 use yawlab_tire::{SlipMode, Tire, TireInput, TireModel};
 
 use crate::corner::{FL, FR, RL, RR};
@@ -82,6 +87,8 @@ struct Derived {
     camber_rad: [f64; 4],
     /// Rolling resistance coefficient added for tires whose file has none.
     rolling_resistance_fallback: [f64; 4],
+    /// Low-speed carcass damping per wheel (longitudinal, lateral), N*s/m.
+    low_speed_damping_ns_per_m: [(f64, f64); 4],
 }
 
 /// A vehicle: parameters, its four tires (mounted on their sides) and derived constants.
@@ -129,6 +136,8 @@ impl Vehicle {
         };
         for i in 0..4 {
             let tire = &v.tires[i];
+            v.derived.low_speed_damping_ns_per_m[i] =
+                low_speed_damping(tire, v.derived.static_load_n[i]);
             let probe = tire.forces(&TireInput {
                 fz_n: tire.nominal_load_n(),
                 vx_mps: 20.0,
@@ -198,9 +207,29 @@ impl Vehicle {
         if self.params.brakes.time_constant_s <= 0.0 {
             start.brake_torque_nm = cmd.brake_nm;
         }
+        // A braked wheel that would stop within this step, and that the brake can hold, is
+        // locked now: the stages then all see the static hold instead of a brake torque
+        // that flips sign as the spin crosses zero (which would chatter).
+        let first = self.evaluate(&start, &cmd, road);
+        let mut k1 = first.rates;
+        let mut locked_any = false;
+        for i in 0..4 {
+            let w0 = start.wheel_speed_radps[i];
+            let t_brake = start.brake_torque_nm[i];
+            if t_brake > 0.0
+                && w0 != 0.0
+                && w0 * (w0 + k1[10 + i] * dt_s) <= 0.0
+                && first.wheel_torque_nm[i].abs() <= t_brake
+            {
+                start.wheel_speed_radps[i] = 0.0;
+                locked_any = true;
+            }
+        }
+        if locked_any {
+            k1 = self.evaluate(&start, &cmd, road).rates;
+        }
         let x0 = start.to_array();
         let t0 = start.time_s;
-        let k1 = self.evaluate(&start, &cmd, road).rates;
         let s2 = VehicleState::from_array(&axpy(&x0, &k1, 0.5 * dt_s), t0 + 0.5 * dt_s);
         let k2 = self.evaluate(&s2, &cmd, road).rates;
         let s3 = VehicleState::from_array(&axpy(&x0, &k2, 0.5 * dt_s), t0 + 0.5 * dt_s);
@@ -380,7 +409,7 @@ impl Vehicle {
             + sus.pitch_damping_nms_per_rad * s.pitch_rate_radps;
         let longitudinal = (pitch_moment
             - (ms * sus.pitch_centre_height_m + 4.0 * mu_wheel * d.unsprung_height_m) * ax_l
-            + drag * s.vx_mps.signum() * p.aero.drag_height_m)
+            - drag * s.vx_mps.signum() * p.aero.drag_height_m)
             / p.geometry.wheelbase_m;
         let roll_moment = sus.roll_stiffness_nm_per_rad * s.roll_rad
             + sus.roll_damping_nms_per_rad * s.roll_rate_radps;
@@ -453,11 +482,21 @@ impl Vehicle {
                 },
                 SlipMode::Combined,
             );
+            // Below VXLOW the carcass damping acts beside its spring (module doc).
+            let (fx_n, fy_n) = if relax {
+                let w = 1.0 - low_speed_factor(vcx, vx_low);
+                (
+                    f.fx_n - w * d.low_speed_damping_ns_per_m[i].0 * vsx,
+                    f.fy_n - w * d.low_speed_damping_ns_per_m[i].1 * vcy,
+                )
+            } else {
+                (f.fx_n, f.fy_n)
+            };
             let my = f.my_nm
                 - d.rolling_resistance_fallback[i] * fz[i] * re * rolling_direction(vcx, vx_low);
             // Body-frame forces and yaw moment.
-            let fxb = f.fx_n * cos_d - f.fy_n * sin_d;
-            let fyb = f.fx_n * sin_d + f.fy_n * cos_d;
+            let fxb = fx_n * cos_d - fy_n * sin_d;
+            let fyb = fx_n * sin_d + fy_n * cos_d;
             sum_fx += fxb;
             sum_fy += fyb;
             sum_mz += xi * fyb - yi * fxb + f.mz_nm;
@@ -470,7 +509,7 @@ impl Vehicle {
             } else {
                 re
             };
-            let other = s.drive_torque_nm[i] - f.fx_n * loaded + my;
+            let other = s.drive_torque_nm[i] - fx_n * loaded + my;
             let t_brake = s.brake_torque_nm[i].max(0.0);
             let brake = if omega > 0.0 {
                 -t_brake
@@ -487,8 +526,7 @@ impl Vehicle {
                 // Lengths at no less than a quarter of the static load: a lifting wheel
                 // would otherwise relax faster than the step can follow.
                 let lengths = tire.relaxation_lengths(fz[i].max(0.25 * d.static_load_n[i]));
-                let v_relax = relaxation_speed_mps(vcx, vx_low);
-                let rate = s.tire_slip[i].derivative_with_speed(vsx, vcy, v_relax, &lengths);
+                let rate = s.tire_slip[i].derivative_with_speed(vsx, vcy, vcx.abs(), &lengths);
                 rates[14 + i] = rate.kappa;
                 rates[18 + i] = rate.tan_alpha;
             }
@@ -507,8 +545,8 @@ impl Vehicle {
             wheels.kappa[i] = kappa;
             wheels.alpha_rad[i] = alpha;
             wheels.fz_n[i] = fz[i];
-            wheels.fx_n[i] = f.fx_n;
-            wheels.fy_n[i] = f.fy_n;
+            wheels.fx_n[i] = fx_n;
+            wheels.fy_n[i] = fy_n;
             wheels.mz_nm[i] = f.mz_nm;
             wheels.mu[i] = mu;
             wheels.drive_torque_nm[i] = s.drive_torque_nm[i];
@@ -607,6 +645,26 @@ impl VehicleState {
     }
 }
 
+/// Damping ratio of the tire carcass at standstill (module doc), dimensionless.
+pub const LOW_SPEED_DAMPING_RATIO: f64 = 0.3;
+
+/// Carcass damping (longitudinal, lateral) of a wheel at standstill, N*s/m: the damping ratio
+/// [`LOW_SPEED_DAMPING_RATIO`] of the corner mass `Fz / g` on the carcass springs `K / sigma`
+/// (slip stiffness over relaxation length) at the static load.
+fn low_speed_damping(tire: &Tire, fz_n: f64) -> (f64, f64) {
+    let k = tire.slip_stiffness(fz_n);
+    let sigma = tire.relaxation_lengths(fz_n);
+    let mass = fz_n / GRAVITY_MPS2;
+    let c = |stiffness: f64, length: f64| {
+        let spring = stiffness / length.max(yawlab_tire::transient::MIN_RELAXATION_LENGTH_M);
+        2.0 * LOW_SPEED_DAMPING_RATIO * (spring.max(0.0) * mass).sqrt()
+    };
+    (
+        c(k.longitudinal_n, sigma.longitudinal_m),
+        c(k.cornering_n_per_rad, sigma.lateral_m),
+    )
+}
+
 /// Road-wheel angles (left, right) for a mean angle: `ackermann` = 1 gives the ideal
 /// Ackermann angles about the rear axle, 0 parallel steer.
 fn ackermann(mean_rad: f64, wheelbase_m: f64, track_m: f64, ackermann: f64) -> (f64, f64) {
@@ -686,5 +744,6 @@ fn derive(p: &VehicleParams, front: &Tire, rear: &Tire) -> Derived {
             w.static_camber_rear_rad,
         ],
         rolling_resistance_fallback: [0.0; 4],
+        low_speed_damping_ns_per_m: [(0.0, 0.0); 4],
     }
 }
