@@ -4,14 +4,18 @@
 //!
 //! # Equations (ISO 8855 axes, body frame at the CG)
 //!
-//! - Planar: `m (dv_x/dt - r v_y) = sum Fx_b - D + F_grade,x`,
-//!   `m (dv_y/dt + r v_x) = sum Fy_b + F_grade,y`, `I_z dr/dt = sum (x_i Fy_b,i - y_i Fx_b,i +
-//!   Mz_i)`, where `Fx_b, Fy_b` are the tire forces rotated by the road-wheel angle and `D` the
-//!   aerodynamic drag.
-//! - Roll (positive: left side up): `I_phi phi'' = m_s h_phi (a_y + g sin phi) - K_phi phi -
-//!   C_phi phi'`, with `h_phi` the sprung CG height above the roll axis.
-//! - Pitch (positive: nose down): `I_theta theta'' = -m_s h_theta a_x + m_s g h_theta sin theta
-//!   - K_theta theta - C_theta theta'`.
+//! - Planar, with the sprung mass's roll and pitch coupled in (small angles; `a_x = dv_x/dt -
+//!   r v_y`, `a_y = dv_y/dt + r v_x` of the body reference point under the CG):
+//!   `m a_x + m_s h_theta theta'' = sum Fx_b - D + F_grade,x`,
+//!   `m a_y - m_s h_phi phi'' = sum Fy_b + F_grade,y`,
+//!   `I_z dr/dt = sum (x_i Fy_b,i - y_i Fx_b,i + Mz_i)`, where `Fx_b, Fy_b` are the tire forces
+//!   rotated by the road-wheel angle and `D` the aerodynamic drag.
+//! - Roll (positive: left side up) about the roll axis, `h_phi` the sprung CG height above
+//!   it: `I_phi phi'' = m_s h_phi (a_y + g sin phi) - K_phi phi - C_phi phi'`.
+//! - Pitch (positive: nose down): `I_theta theta'' = -m_s h_theta a_x + m_s g h_theta sin
+//!   theta - K_theta theta - C_theta theta'`. With the coupling terms the equations follow from
+//!   one Lagrangian, so the energy ([`Vehicle::kinetic_energy_j`] +
+//!   [`Vehicle::suspension_energy_j`]) only falls through dissipation.
 //! - Normal loads: static share, aerodynamic downforce, and per axle the load transfer
 //!   carried by the suspension moments (`K theta + C theta'` over the wheelbase,
 //!   `K_phi,i phi + C_phi,i phi'` over the track, split front/rear by the roll-stiffness
@@ -20,8 +24,11 @@
 //!   `m a_y h / t`. The accelerations in the geometric terms pass a first-order lag of
 //!   [`LOAD_TRANSFER_LAG_S`], which keeps the equations explicit (no algebraic loop). A wheel
 //!   whose load would be negative has lifted: Fz = 0.
-//! - Wheels: `I_w dOmega/dt = T_drive - T_brake - Fx R_l + My`, with the loaded radius `R_l`
-//!   as Fx's lever and the effective rolling radius `R_e` in the slip.
+//! - Wheels: `I_w dOmega/dt = T_drive - T_brake - Fx R_e + My`, with the effective rolling
+//!   radius `R_e` both in the slip and as Fx's lever (the loaded radius would be the
+//!   geometric lever, but with two radii a driven wheel at small slip could return more
+//!   power to the body than its motor gives, and a slip-free offset force would create
+//!   energy; with one, the tire power `Fx V_sx` is exactly the slip loss).
 //! - Brakes: the brake torque opposes the spin. A wheel at rest is held with up to the
 //!   brake torque (static friction); a step that would reverse a braked wheel's spin ends
 //!   with the wheel locked (`Omega = 0`), so the brakes never drive a wheel backwards.
@@ -304,10 +311,15 @@ impl Vehicle {
         self.evaluate(state, &cmd, road).rates
     }
 
-    /// Kinetic energy of the vehicle (translation, yaw, roll, pitch, wheel spin), J.
+    /// Kinetic energy of the vehicle (translation, yaw, roll, pitch, wheel spin, and the
+    /// coupling of the sprung mass's roll and pitch with the translation), J.
     pub fn kinetic_energy_j(&self, s: &VehicleState) -> f64 {
         let p = &self.params;
+        let d = &self.derived;
         let translation = 0.5 * p.mass.mass_kg * (s.vx_mps * s.vx_mps + s.vy_mps * s.vy_mps);
+        let coupling = d.sprung_mass_kg
+            * (d.pitch_arm_m * s.vx_mps * s.pitch_rate_radps
+                - d.roll_arm_m * s.vy_mps * s.roll_rate_radps);
         let yaw = 0.5 * p.mass.yaw_inertia_kgm2 * s.yaw_rate_radps * s.yaw_rate_radps;
         let roll = 0.5 * p.mass.roll_inertia_kgm2 * s.roll_rate_radps * s.roll_rate_radps;
         let pitch = 0.5 * p.mass.pitch_inertia_kgm2 * s.pitch_rate_radps * s.pitch_rate_radps;
@@ -316,7 +328,7 @@ impl Vehicle {
             .iter()
             .map(|w| 0.5 * p.wheels.spin_inertia_kgm2 * w * w)
             .sum();
-        translation + yaw + roll + pitch + wheels
+        translation + coupling + yaw + roll + pitch + wheels
     }
 
     /// Energy stored in the roll and pitch springs less the work gravity does as the sprung
@@ -501,15 +513,10 @@ impl Vehicle {
             sum_fy += fyb;
             sum_mz += xi * fyb - yi * fxb + f.mz_nm;
 
-            // Wheel spin.
-            let kz = tire.vertical_stiffness_n_per_m();
-            let r0 = tire.unloaded_radius_m();
-            let loaded = if kz > 0.0 {
-                (r0 - fz[i] / kz).max(0.8 * r0)
-            } else {
-                re
-            };
-            let other = s.drive_torque_nm[i] - fx_n * loaded + my;
+            // Wheel spin. Fx acts on the wheel through the effective rolling radius, the
+            // radius of the slip: then the tire's power `Fx (V - Omega R_e)` is exactly the
+            // slip loss, and no slip-free force can create energy.
+            let other = s.drive_torque_nm[i] - fx_n * re + my;
             let t_brake = s.brake_torque_nm[i].max(0.0);
             let brake = if omega > 0.0 {
                 -t_brake
@@ -553,27 +560,38 @@ impl Vehicle {
             wheels.brake_torque_nm[i] = brake;
         }
 
-        // Planar motion.
-        let ax = (sum_fx + drag_x + grade_x) / m;
-        let ay = (sum_fy + grade_y) / m;
+        // Planar motion coupled with roll and pitch of the sprung mass (module doc): the
+        // sprung CG sits h_phi above the roll axis and h_theta above the pitch centre, so
+        // m a_y - c_phi phi'' = sum Fy, I_phi phi'' - c_phi a_y = R_phi (and likewise in
+        // pitch with the opposite sign), c = m_s h; solved for the accelerations.
+        let g = GRAVITY_MPS2;
+        let sum_fx_ext = sum_fx + drag_x + grade_x;
+        let sum_fy_ext = sum_fy + grade_y;
+        let (i_roll, i_pitch) = (p.mass.roll_inertia_kgm2, p.mass.pitch_inertia_kgm2);
+        let c_roll = ms * d.roll_arm_m;
+        let c_pitch = ms * d.pitch_arm_m;
+        let roll_rhs = c_roll * g * s.roll_rad.sin() - roll_moment;
+        let pitch_rhs = c_pitch * g * s.pitch_rad.sin() - pitch_moment;
+        let ay_ref = (sum_fy_ext + c_roll * roll_rhs / i_roll) / (m - c_roll * c_roll / i_roll);
+        let ax_ref =
+            (sum_fx_ext - c_pitch * pitch_rhs / i_pitch) / (m - c_pitch * c_pitch / i_pitch);
+        let roll_acc = (roll_rhs + c_roll * ay_ref) / i_roll;
+        let pitch_acc = (pitch_rhs - c_pitch * ax_ref) / i_pitch;
+        // The accelerations of the whole vehicle's CG (what the standards and an
+        // accelerometer at the CG report).
+        let ax = sum_fx_ext / m;
+        let ay = sum_fy_ext / m;
         let yaw_acc = sum_mz / p.mass.yaw_inertia_kgm2;
         rates[0] = s.vx_mps * cos_yaw - s.vy_mps * sin_yaw;
         rates[1] = s.vx_mps * sin_yaw + s.vy_mps * cos_yaw;
         rates[2] = s.yaw_rate_radps;
-        rates[3] = ax + s.yaw_rate_radps * s.vy_mps;
-        rates[4] = ay - s.yaw_rate_radps * s.vx_mps;
+        rates[3] = ax_ref + s.yaw_rate_radps * s.vy_mps;
+        rates[4] = ay_ref - s.yaw_rate_radps * s.vx_mps;
         rates[5] = yaw_acc;
-        // Roll and pitch of the sprung mass.
-        let g = GRAVITY_MPS2;
         rates[6] = s.roll_rate_radps;
-        rates[7] = (ms * d.roll_arm_m * (ay * s.roll_rad.cos() + g * s.roll_rad.sin())
-            - roll_moment)
-            / p.mass.roll_inertia_kgm2;
+        rates[7] = roll_acc;
         rates[8] = s.pitch_rate_radps;
-        rates[9] = (-ms * d.pitch_arm_m * ax * s.pitch_rad.cos()
-            + ms * g * d.pitch_arm_m * s.pitch_rad.sin()
-            - pitch_moment)
-            / p.mass.pitch_inertia_kgm2;
+        rates[9] = pitch_acc;
         rates[30] = (ax - ax_l) / LOAD_TRANSFER_LAG_S;
         rates[31] = (ay - ay_l) / LOAD_TRANSFER_LAG_S;
 

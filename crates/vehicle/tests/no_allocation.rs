@@ -59,7 +59,10 @@ fn stepping_does_not_allocate() {
         }
         let after = ALLOCATIONS.load(Ordering::SeqCst);
         assert!(sum.is_finite());
-        assert!(states[0].vx_mps.abs() < 0.5, "{name}: stopped by the brakes");
+        assert!(
+            states[0].vx_mps.abs() < 0.5,
+            "{name}: stopped by the brakes"
+        );
         assert_eq!(after - before, 0, "{name}: allocations while stepping");
     }
 }
