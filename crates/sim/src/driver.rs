@@ -1,0 +1,270 @@
+//! Drivers: a closed-loop path follower with a speed controller, and open-loop profiles.
+
+use yawlab_tire::TireModel;
+use yawlab_vehicle::{DrivenAxles, Vehicle, VehicleOutputs, VehicleState};
+
+use crate::controller::DriverRequest;
+use crate::path::Path;
+
+/// What a driver does with the pedals.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Longitudinal {
+    /// Hold a speed with a PI controller on the drive and brake torques, m/s.
+    HoldSpeed(f64),
+    /// Hold the entry speed until `release_s`, then coast (throttle released).
+    HoldThenCoast {
+        /// Speed held, m/s.
+        speed_mps: f64,
+        /// Time the throttle is released, s.
+        release_s: f64,
+    },
+    /// No drive or brake torque.
+    Coast,
+    /// A fixed drive torque per wheel, N*m (FL, FR, RL, RR), for open-loop torque runs.
+    WheelTorques([f64; 4]),
+}
+
+/// A driver: turns the vehicle's state into a request for steering, drive and brakes.
+pub trait Driver {
+    /// Back to the initial state.
+    fn reset(&mut self);
+    /// The request at one instant (called every plant step).
+    fn update(&mut self, state: &VehicleState, outputs: &VehicleOutputs) -> DriverRequest;
+}
+
+/// Vehicle figures a driver needs, taken once from the vehicle.
+#[derive(Clone, Copy, Debug)]
+struct CarFigures {
+    mass_kg: f64,
+    wheelbase_m: f64,
+    cg_to_rear_m: f64,
+    steering_ratio: f64,
+    wheel_radius_m: f64,
+    driven: [bool; 4],
+    brake_share: [f64; 4],
+    max_steering_wheel_rad: f64,
+}
+
+impl CarFigures {
+    fn of(vehicle: &Vehicle) -> Self {
+        let p = vehicle.params();
+        let driven = match p.powertrain.driven {
+            DrivenAxles::Front => [true, true, false, false],
+            DrivenAxles::Rear => [false, false, true, true],
+            DrivenAxles::All => [true; 4],
+        };
+        let loads = vehicle.static_loads_n();
+        let total: f64 = loads.iter().sum();
+        Self {
+            mass_kg: p.mass.mass_kg,
+            wheelbase_m: p.geometry.wheelbase_m,
+            cg_to_rear_m: p.geometry.cg_to_rear_axle_m,
+            steering_ratio: p.steering.ratio,
+            wheel_radius_m: vehicle.tire(0).unloaded_radius_m(),
+            driven,
+            brake_share: loads.map(|l| l / total),
+            max_steering_wheel_rad: p.steering.max_road_wheel_angle_rad * p.steering.ratio,
+        }
+    }
+}
+
+/// PI speed control through the drive and brake torques.
+#[derive(Clone, Copy, Debug)]
+pub struct SpeedController {
+    car: CarFigures,
+    /// Proportional gain, (m/s^2) per (m/s).
+    pub kp_per_s: f64,
+    /// Integral gain, (m/s^2) per (m/s * s).
+    pub ki_per_s2: f64,
+    integral: f64,
+}
+
+impl SpeedController {
+    fn new(car: CarFigures) -> Self {
+        Self {
+            car,
+            kp_per_s: 2.0,
+            ki_per_s2: 0.5,
+            integral: 0.0,
+        }
+    }
+
+    /// Drive and brake torques per wheel to reach `target_mps` from `speed_mps`, for a step
+    /// of `dt_s`.
+    fn torques(&mut self, target_mps: f64, speed_mps: f64, dt_s: f64) -> ([f64; 4], [f64; 4]) {
+        let error = target_mps - speed_mps;
+        self.integral = (self.integral + error * dt_s).clamp(-5.0, 5.0);
+        let accel = self.kp_per_s * error + self.ki_per_s2 * self.integral;
+        let total_nm = self.car.mass_kg * accel * self.car.wheel_radius_m;
+        let mut drive = [0.0; 4];
+        let mut brake = [0.0; 4];
+        if total_nm >= 0.0 {
+            let n = self.car.driven.iter().filter(|d| **d).count() as f64;
+            for (d, driven) in drive.iter_mut().zip(self.car.driven) {
+                if driven {
+                    *d = total_nm / n;
+                }
+            }
+        } else {
+            for (b, share) in brake.iter_mut().zip(self.car.brake_share) {
+                *b = -total_nm * share;
+            }
+        }
+        (drive, brake)
+    }
+}
+
+/// Pedal work shared by all drivers.
+#[derive(Clone, Copy, Debug)]
+struct Pedals {
+    longitudinal: Longitudinal,
+    speed: SpeedController,
+    last_time_s: Option<f64>,
+}
+
+impl Pedals {
+    fn new(car: CarFigures, longitudinal: Longitudinal) -> Self {
+        Self {
+            longitudinal,
+            speed: SpeedController::new(car),
+            last_time_s: None,
+        }
+    }
+
+    fn reset(&mut self) {
+        self.speed.integral = 0.0;
+        self.last_time_s = None;
+    }
+
+    fn request(&mut self, state: &VehicleState) -> ([f64; 4], [f64; 4], Option<f64>) {
+        let dt = self
+            .last_time_s
+            .map_or(0.0, |t| (state.time_s - t).max(0.0));
+        self.last_time_s = Some(state.time_s);
+        match self.longitudinal {
+            Longitudinal::HoldSpeed(v) => {
+                let (d, b) = self.speed.torques(v, state.vx_mps, dt);
+                (d, b, Some(v))
+            }
+            Longitudinal::HoldThenCoast {
+                speed_mps,
+                release_s,
+            } => {
+                if state.time_s < release_s {
+                    let (d, b) = self.speed.torques(speed_mps, state.vx_mps, dt);
+                    (d, b, Some(speed_mps))
+                } else {
+                    ([0.0; 4], [0.0; 4], None)
+                }
+            }
+            Longitudinal::Coast => ([0.0; 4], [0.0; 4], None),
+            Longitudinal::WheelTorques(t) => (t, [0.0; 4], None),
+        }
+    }
+}
+
+/// A closed-loop path follower: pure pursuit from the rear axle to a point a speed-dependent
+/// distance ahead on the path (`lookahead = max(min, preview_time * speed)`), with a speed
+/// controller on the pedals.
+#[derive(Clone, Debug)]
+pub struct PathFollower {
+    path: Path,
+    car: CarFigures,
+    pedals: Pedals,
+    /// Shortest look-ahead distance, m.
+    pub min_lookahead_m: f64,
+    /// Look-ahead time, s (distance = time * speed).
+    pub preview_time_s: f64,
+}
+
+impl PathFollower {
+    /// Follow `path` in `vehicle`, with the given pedal behaviour.
+    pub fn new(vehicle: &Vehicle, path: Path, longitudinal: Longitudinal) -> Self {
+        let car = CarFigures::of(vehicle);
+        Self {
+            path,
+            car,
+            pedals: Pedals::new(car, longitudinal),
+            min_lookahead_m: 4.0,
+            preview_time_s: 0.8,
+        }
+    }
+
+    /// The path followed.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Road-wheel angle the pure-pursuit law asks for at a state, rad.
+    pub fn road_wheel_angle_rad(&self, state: &VehicleState) -> f64 {
+        let (s, c) = state.yaw_rad.sin_cos();
+        let rear = (
+            state.x_m - self.car.cg_to_rear_m * c,
+            state.y_m - self.car.cg_to_rear_m * s,
+        );
+        let lookahead = (self.preview_time_s * state.vx_mps.abs()).max(self.min_lookahead_m);
+        let here = self.path.project(rear.0, rear.1);
+        let target = self.path.point_at(here.station_m + lookahead);
+        let (dx, dy) = (target.0 - rear.0, target.1 - rear.1);
+        let distance = dx.hypot(dy).max(1e-6);
+        let eta = dy.atan2(dx) - state.yaw_rad;
+        (2.0 * self.car.wheelbase_m * eta.sin() / distance).atan()
+    }
+}
+
+impl Driver for PathFollower {
+    fn reset(&mut self) {
+        self.pedals.reset();
+    }
+
+    fn update(&mut self, state: &VehicleState, _outputs: &VehicleOutputs) -> DriverRequest {
+        let steering = (self.road_wheel_angle_rad(state) * self.car.steering_ratio).clamp(
+            -self.car.max_steering_wheel_rad,
+            self.car.max_steering_wheel_rad,
+        );
+        let (drive, brake, target) = self.pedals.request(state);
+        DriverRequest {
+            steering_wheel_angle_rad: steering,
+            drive_torque_nm: drive,
+            brake_torque_nm: brake,
+            target_speed_mps: target,
+        }
+    }
+}
+
+/// An open-loop steering-wheel profile (time since the start -> angle, rad) with a pedal
+/// behaviour.
+pub struct OpenLoop {
+    steering: Box<dyn Fn(f64) -> f64>,
+    pedals: Pedals,
+}
+
+impl OpenLoop {
+    /// Steer by `steering(t)` (steering-wheel angle, rad, at time t, s) in `vehicle`.
+    pub fn new(
+        vehicle: &Vehicle,
+        steering: impl Fn(f64) -> f64 + 'static,
+        longitudinal: Longitudinal,
+    ) -> Self {
+        Self {
+            steering: Box::new(steering),
+            pedals: Pedals::new(CarFigures::of(vehicle), longitudinal),
+        }
+    }
+}
+
+impl Driver for OpenLoop {
+    fn reset(&mut self) {
+        self.pedals.reset();
+    }
+
+    fn update(&mut self, state: &VehicleState, _outputs: &VehicleOutputs) -> DriverRequest {
+        let (drive, brake, target) = self.pedals.request(state);
+        DriverRequest {
+            steering_wheel_angle_rad: (self.steering)(state.time_s),
+            drive_torque_nm: drive,
+            brake_torque_nm: brake,
+            target_speed_mps: target,
+        }
+    }
+}

@@ -1,0 +1,27 @@
+//! yawlab's closed-loop harness.
+//!
+//! - [`Controller`]: the stability-controller interface ([`Sensors`] in,
+//!   [`ActuatorCommand`] out, at its own rate); [`Passive`] is the car without one.
+//! - [`Driver`]s: [`PathFollower`] (pure pursuit with a speed-dependent look-ahead and a PI
+//!   speed controller) and [`OpenLoop`] steering-wheel profiles.
+//! - [`Maneuver`]: the driver's inputs, road, start, course, duration and the maneuver's
+//!   own metrics ([`Report`]).
+//! - [`run`]: steps plant, driver and controller deterministically, records a [`Trace`] of
+//!   every channel and stops early on a spin or when the maneuver says the car left the
+//!   course.
+#![warn(missing_docs)]
+
+mod controller;
+mod driver;
+mod maneuver;
+mod path;
+mod runner;
+pub mod signal;
+mod trace;
+
+pub use controller::{ActuatorCommand, Controller, DriverRequest, Passive, Sensors};
+pub use driver::{Driver, Longitudinal, OpenLoop, PathFollower, SpeedController};
+pub use maneuver::{Cone, Course, Ending, Maneuver, Metric, Report, Start};
+pub use path::{Path, Projection};
+pub use runner::{run, ControllerTiming, RunResult, RunSettings};
+pub use trace::{channel_names, SampleExtras, Trace, VEHICLE_CHANNELS, WHEEL_CHANNELS};

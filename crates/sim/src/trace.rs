@@ -1,0 +1,186 @@
+//! The record of a run: every channel at every recorded sample, as columns.
+
+use std::io::Write;
+
+use yawlab_vehicle::{Corner, VehicleInput, VehicleOutputs};
+
+use crate::controller::ActuatorCommand;
+
+/// Names of the vehicle-level channels, in column order (after them come the per-wheel
+/// channels of [`WHEEL_CHANNELS`] for fl, fr, rl, rr).
+pub const VEHICLE_CHANNELS: [&str; 18] = [
+    "time_s",
+    "x_m",
+    "y_m",
+    "yaw_rad",
+    "vx_mps",
+    "vy_mps",
+    "speed_mps",
+    "yaw_rate_radps",
+    "yaw_rate_reference_radps",
+    "sideslip_rad",
+    "ax_mps2",
+    "ay_mps2",
+    "roll_rad",
+    "pitch_rad",
+    "steering_wheel_angle_rad",
+    "road_wheel_angle_rad",
+    "steer_addition_rad",
+    "lateral_error_m",
+];
+
+/// Per-wheel channels: each name has `{w}` replaced by fl, fr, rl, rr.
+pub const WHEEL_CHANNELS: [&str; 9] = [
+    "fz_{w}_n",
+    "fx_{w}_n",
+    "fy_{w}_n",
+    "kappa_{w}",
+    "alpha_{w}_rad",
+    "wheel_speed_{w}_radps",
+    "drive_torque_{w}_nm",
+    "brake_torque_{w}_nm",
+    "mu_{w}",
+];
+
+/// All channel names, in column order.
+pub fn channel_names() -> Vec<String> {
+    let mut names: Vec<String> = VEHICLE_CHANNELS.iter().map(|s| s.to_string()).collect();
+    for c in Corner::ALL {
+        for w in WHEEL_CHANNELS {
+            names.push(w.replace("{w}", c.short_name()));
+        }
+    }
+    names
+}
+
+/// Values the runner adds to the vehicle's outputs for one sample.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SampleExtras {
+    /// Yaw-rate reference of the single-track model, rad/s.
+    pub yaw_rate_reference_radps: f64,
+    /// Distance from the maneuver's path, m (0 without a path).
+    pub lateral_error_m: f64,
+}
+
+/// A run's channels as columns of equal length.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trace {
+    names: Vec<String>,
+    columns: Vec<Vec<f64>>,
+}
+
+impl Default for Trace {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Trace {
+    /// An empty trace with the standard channels.
+    pub fn new() -> Self {
+        let names = channel_names();
+        let columns = vec![Vec::new(); names.len()];
+        Self { names, columns }
+    }
+
+    /// Channel names.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.columns[0].len()
+    }
+
+    /// True when there is no sample.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// A channel by name.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .map(|i| self.columns[i].as_slice())
+    }
+
+    /// A channel by name; panics with the name if it does not exist (for the standard
+    /// channels, which always do).
+    pub fn channel(&self, name: &str) -> &[f64] {
+        self.column(name)
+            .unwrap_or_else(|| panic!("no channel {name} in the trace"))
+    }
+
+    /// Sample times, s.
+    pub fn time(&self) -> &[f64] {
+        &self.columns[0]
+    }
+
+    /// Append one sample.
+    pub fn push(
+        &mut self,
+        o: &VehicleOutputs,
+        input: &VehicleInput,
+        command: &ActuatorCommand,
+        extras: &SampleExtras,
+    ) {
+        let vehicle = [
+            o.time_s,
+            o.x_m,
+            o.y_m,
+            o.yaw_rad,
+            o.vx_mps,
+            o.vy_mps,
+            o.speed_mps,
+            o.yaw_rate_radps,
+            extras.yaw_rate_reference_radps,
+            o.sideslip_rad,
+            o.ax_mps2,
+            o.ay_mps2,
+            o.roll_rad,
+            o.pitch_rad,
+            input.steering_wheel_angle_rad,
+            o.road_wheel_angle_rad,
+            command.steer_addition_rad,
+            extras.lateral_error_m,
+        ];
+        let mut k = 0;
+        for v in vehicle {
+            self.columns[k].push(v);
+            k += 1;
+        }
+        let w = &o.wheels;
+        for i in 0..4 {
+            for v in [
+                w.fz_n[i],
+                w.fx_n[i],
+                w.fy_n[i],
+                w.kappa[i],
+                w.alpha_rad[i],
+                w.speed_radps[i],
+                w.drive_torque_nm[i],
+                w.brake_torque_nm[i],
+                w.mu[i],
+            ] {
+                self.columns[k].push(v);
+                k += 1;
+            }
+        }
+    }
+
+    /// Write as CSV: a header of channel names, then one row per sample.
+    pub fn write_csv(&self, out: impl Write) -> Result<(), csv::Error> {
+        let mut w = csv::Writer::from_writer(out);
+        w.write_record(&self.names)?;
+        let mut row: Vec<String> = Vec::with_capacity(self.names.len());
+        for j in 0..self.len() {
+            row.clear();
+            row.extend(self.columns.iter().map(|c| c[j].to_string()));
+            w.write_record(&row)?;
+        }
+        w.flush()?;
+        Ok(())
+    }
+}
