@@ -14,6 +14,7 @@
 #![warn(missing_docs)]
 
 pub mod constant_radius;
+pub mod filters;
 pub mod lane_change;
 mod options;
 pub mod pulse_steer;
@@ -45,8 +46,10 @@ pub fn names() -> Vec<&'static str> {
 /// [`names`]).
 pub fn build(name: &str, options: &ManeuverOptions) -> Option<Box<dyn Maneuver>> {
     Some(match name {
-        "lane_change" => Box::new(lane_change::LaneChange::iso_3888_1(options)),
-        "obstacle_avoidance" => Box::new(lane_change::LaneChange::iso_3888_2(options)),
+        "lane_change" => Box::new(sized(lane_change::LaneChange::iso_3888_1(options), options)),
+        "obstacle_avoidance" => {
+            Box::new(sized(lane_change::LaneChange::iso_3888_2(options), options))
+        }
         "sine_with_dwell" => Box::new(sine_with_dwell::SineWithDwell::new(options)),
         "step_steer" => Box::new(step_steer::StepSteer::new(options)),
         "pulse_steer" => Box::new(pulse_steer::PulseSteer::new(options)),
@@ -55,4 +58,12 @@ pub fn build(name: &str, options: &ManeuverOptions) -> Option<Box<dyn Maneuver>>
         "seed_torque_split" => Box::new(seed::SeedRun::torque_split(options)),
         _ => return None,
     })
+}
+
+/// A lane change with its gates sized for the body width in the options, if given.
+fn sized(m: lane_change::LaneChange, options: &ManeuverOptions) -> lane_change::LaneChange {
+    match options.body_width_m {
+        Some(b) => m.with_body_width(b),
+        None => m,
+    }
 }

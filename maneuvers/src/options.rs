@@ -16,6 +16,10 @@ pub struct ManeuverOptions {
     pub mirrored: bool,
     /// Duration, s (the maneuver's own when `None`).
     pub duration_s: Option<f64>,
+    /// Body width of the vehicle b, m, for courses sized from it (ISO 3888 gates); `None`:
+    /// the lane change's default width until the maneuver sees the vehicle.
+    #[serde(default)]
+    pub body_width_m: Option<f64>,
 }
 
 impl ManeuverOptions {

@@ -1,14 +1,18 @@
-//! yawlab's command-line tools. The `tire` binary is a thin shell over [`tire_cmd`].
+//! yawlab's command-line tools. The `tire` binary is a thin shell over [`tire_cmd`], the
+//! `compare` binary over [`compare`].
 //!
 //! - [`grid`]: values of a swept option (number, comma list, `start:stop:count`).
 //! - [`tire_cmd`]: the `tire` command line (clap), loading a file, dispatch.
 //! - [`eval`]: `tire eval`, forces over a grid as CSV.
 //! - [`info`]: `tire info`, the key figures of a file.
+//! - [`compare`]: `compare`, agreement of two traces per channel (r^2, RMS, max difference).
 #![warn(missing_docs)]
 
+pub mod compare;
 pub mod eval;
 pub mod grid;
 pub mod info;
+pub mod maneuver_cmd;
 pub mod tire_cmd;
 
 /// True when an error is a closed output pipe (`tire eval ... | head`): not worth reporting.

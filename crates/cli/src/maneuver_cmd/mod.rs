@@ -1,0 +1,338 @@
+//! The `maneuver` command: run one maneuver of the catalogue with a vehicle and a stability
+//! controller, print a summary table, write the trace and a JSON summary.
+//!
+//! - [`args`]: the command line (clap) and the controllers to choose from.
+//! - [`summary`]: the [`summary::Summary`] of a run and its table.
+//! - [`output`]: the files of the output folder, one writer each.
+//!
+//! Exit status (see [`CmdError::exit_code`]): 0 when the run was simulated and its files
+//! written, whatever the verdict (a car failing a criterion, spinning or leaving the course
+//! is a result, not an error); 1 when a file cannot be read or written; 2 for a usage error
+//! (an unknown maneuver, controller or vehicle preset, with the valid names listed).
+
+pub mod args;
+pub mod output;
+pub mod summary;
+
+use std::fmt;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use yawlab_maneuvers::{ManeuverOptions, CATALOGUE};
+use yawlab_sim::{Controller, Maneuver, RunResult, RunSettings};
+use yawlab_tire::Tire;
+use yawlab_vehicle::{load_vehicle_parts, preset_names, Vehicle, VehicleError};
+
+pub use args::Cli;
+use args::{build_controller, CONTROLLERS};
+use output::{writers, Run};
+use summary::{ending_name, road_words, Summary};
+
+/// Why the command failed.
+#[derive(Debug)]
+pub enum CmdError {
+    /// The command line asks for something there is not (exit 2).
+    Usage(String),
+    /// A file could not be read or written (exit 1).
+    Failed(anyhow::Error),
+}
+
+impl CmdError {
+    /// The process exit status: 2 for a usage error, 1 otherwise.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CmdError::Usage(_) => 2,
+            CmdError::Failed(_) => 1,
+        }
+    }
+}
+
+impl fmt::Display for CmdError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CmdError::Usage(msg) => f.write_str(msg),
+            CmdError::Failed(e) => f.write_str(&crate::error_message(e)),
+        }
+    }
+}
+
+impl From<anyhow::Error> for CmdError {
+    fn from(e: anyhow::Error) -> Self {
+        CmdError::Failed(e)
+    }
+}
+
+/// Run a parsed command line, printing the list or the summary table to `out`.
+pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), CmdError> {
+    if cli.list {
+        return print(out, |out| write_list(out));
+    }
+    let Some(name) = cli.maneuver.as_deref() else {
+        return Err(CmdError::Usage(format!(
+            "no maneuver given; {}",
+            known("maneuvers", &CATALOGUE)
+        )));
+    };
+    if !CATALOGUE.iter().any(|(n, _)| *n == name) {
+        return Err(CmdError::Usage(format!(
+            "unknown maneuver '{name}'; {}",
+            known("maneuvers", &CATALOGUE)
+        )));
+    }
+    let mut controller = build_controller(&cli.controller).ok_or_else(|| {
+        CmdError::Usage(format!(
+            "unknown controller '{}'; {}",
+            cli.controller,
+            known("controllers", &CONTROLLERS)
+        ))
+    })?;
+    let (vehicle, tires) = load(cli)?;
+
+    let options = ManeuverOptions {
+        speed_kmh: cli.speed,
+        mu: cli.mu,
+        split_mu: cli.split_mu,
+        mirrored: cli.mirror,
+        duration_s: cli.duration,
+        body_width_m: Some(vehicle.params().geometry.body_width_m),
+    };
+    let maneuver = yawlab_maneuvers::build(name, &options).ok_or_else(|| {
+        CmdError::Usage(format!(
+            "maneuver '{name}' is listed but cannot be built; {}",
+            known("maneuvers", &CATALOGUE)
+        ))
+    })?;
+
+    let folder = cli.out.clone().unwrap_or_else(|| default_folder(name));
+    std::fs::create_dir_all(&folder).map_err(|e| {
+        CmdError::Failed(anyhow::Error::new(e).context(format!(
+            "{}: cannot create the output folder",
+            folder.display()
+        )))
+    })?;
+
+    let settings = RunSettings {
+        dt_s: cli.step,
+        record_every: usize::try_from(cli.record_every).unwrap_or(usize::MAX),
+        duration_s: cli.duration,
+        ..RunSettings::default()
+    };
+    let result = simulate(&vehicle, &*maneuver, &mut *controller, &settings);
+
+    let run = Run {
+        maneuver: &*maneuver,
+        vehicle: &vehicle,
+        result: &result,
+    };
+    let writers = writers();
+    let mut summary = summarise(
+        cli,
+        name,
+        &options,
+        &settings,
+        &run,
+        &*controller,
+        tires,
+        &folder,
+    );
+    summary.files = writers
+        .iter()
+        .map(|w| summary::FileInfo {
+            file: w.file_name().to_string(),
+            contents: w.contents(&run),
+        })
+        .collect();
+    output::write_all(&writers, &run, &summary, &folder)?;
+    print(out, |out| summary::write_table(&summary, out))
+}
+
+/// Run the maneuver.
+///
+/// Hook for multi-run maneuvers: sine_with_dwell (a calibration run, then a series of
+/// amplitudes) and constant_radius (a series of speeds) will offer a `run_series`. When the
+/// maneuvers crate exposes it, dispatch to it here and write each run of the series (its
+/// trace in a sub-folder, a row of the summary); until then every maneuver runs once.
+fn simulate(
+    vehicle: &Vehicle,
+    maneuver: &dyn Maneuver,
+    controller: &mut dyn Controller,
+    settings: &RunSettings,
+) -> RunResult {
+    yawlab_sim::run(vehicle, maneuver, controller, settings)
+}
+
+/// Load the vehicle, with `--tire` on all four wheels if given; also the tire files' names
+/// (front, rear).
+fn load(cli: &Cli) -> Result<(Vehicle, (String, String)), CmdError> {
+    let vehicle_error = |e: VehicleError| match e {
+        VehicleError::UnknownPreset { .. } => CmdError::Usage(e.to_string()),
+        e => CmdError::Failed(e.into()),
+    };
+    let (params, front, rear) = load_vehicle_parts(&cli.vehicle).map_err(vehicle_error)?;
+    let (front, rear, names) = match &cli.tire {
+        Some(path) => {
+            let tire = Tire::from_file(path).map_err(|e| CmdError::Failed(e.into()))?;
+            let name = path.display().to_string();
+            (tire.clone(), tire, (name.clone(), name))
+        }
+        None => {
+            let names = (params.tires.front.clone(), params.tires.rear.clone());
+            (front, rear, names)
+        }
+    };
+    let vehicle = Vehicle::new(params, front, rear).map_err(vehicle_error)?;
+    Ok((vehicle, names))
+}
+
+/// The summary of a run (without the files, which the caller adds).
+#[allow(clippy::too_many_arguments)]
+fn summarise(
+    cli: &Cli,
+    name: &str,
+    options: &ManeuverOptions,
+    settings: &RunSettings,
+    run: &Run,
+    controller: &dyn Controller,
+    tires: (String, String),
+    folder: &Path,
+) -> Summary {
+    let maneuver = run.maneuver;
+    let result = run.result;
+    let description = Some(maneuver.description())
+        .filter(|d| !d.is_empty())
+        .or_else(|| {
+            CATALOGUE
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, d)| d.to_string())
+        })
+        .unwrap_or_default();
+    let road = settings.road.clone().unwrap_or_else(|| maneuver.road());
+    let mut notes = Vec::new();
+    if (options.mu.is_some() || options.split_mu.is_some()) && road != options.road() {
+        notes.push(format!(
+            "the maneuver runs on its own road ({}), not the one asked for ({})",
+            road_words(&road),
+            road_words(&options.road())
+        ));
+    }
+    let start = maneuver.start();
+    if let Some(kmh) = options.speed_kmh {
+        if (start.speed_mps * 3.6 - kmh).abs() > 1e-9 * kmh.max(1.0) {
+            notes.push(format!(
+                "the maneuver starts at {:.1} km/h, not the {kmh} km/h asked for",
+                start.speed_mps * 3.6
+            ));
+        }
+    }
+    let diverged = result
+        .trace
+        .names()
+        .iter()
+        .filter_map(|n| result.trace.column(n))
+        .any(|c| c.last().is_some_and(|v| !v.is_finite()));
+    if diverged {
+        notes.push(format!(
+            "the simulation diverged (non-finite values in the trace); try a smaller --step \
+             than {} s",
+            settings.dt_s
+        ));
+    }
+    let factor = result.realtime_factor();
+    Summary {
+        yawlab_version: env!("CARGO_PKG_VERSION").to_string(),
+        maneuver: summary::ManeuverInfo {
+            name: name.to_string(),
+            description,
+        },
+        options: options.clone(),
+        settings: summary::SettingsInfo {
+            step_s: settings.dt_s,
+            record_every: cli.record_every,
+            duration_s: settings.duration_s,
+            maneuver_duration_s: maneuver.duration_s(),
+            spin_sideslip_rad: settings.spin_sideslip_rad,
+        },
+        vehicle: summary::VehicleInfo {
+            spec: cli.vehicle.clone(),
+            name: run.vehicle.params().name.clone(),
+            tire_front: tires.0,
+            tire_rear: tires.1,
+            tire_override: cli.tire.is_some(),
+        },
+        controller: summary::ControllerInfo {
+            name: controller.name().to_string(),
+            rate_hz: controller.rate_hz(),
+        },
+        road,
+        start,
+        metrics: result.report.metrics.clone(),
+        passed: result.report.passed(),
+        ending: ending_name(result.ending).to_string(),
+        timing: summary::TimingInfo {
+            simulated_s: result.simulated_s,
+            wall_s: result.wall_s,
+            realtime_factor: factor.is_finite().then_some(factor),
+            controller: result.controller,
+        },
+        trace: summary::TraceInfo {
+            samples: result.trace.len(),
+            channels: result.trace.names().len(),
+        },
+        folder: folder.display().to_string(),
+        files: Vec::new(),
+        notes,
+    }
+}
+
+/// `the maneuvers are:` and one `name  description` line each.
+fn known(what: &str, list: &[(&str, &str)]) -> String {
+    let width = list.iter().map(|(n, _)| n.len()).max().unwrap_or(0);
+    let mut text = format!("the {what} are:");
+    for (n, d) in list {
+        text.push_str(&format!("\n  {n:<width$}  {d}"));
+    }
+    text
+}
+
+/// `--list`: the maneuvers, the controllers and the vehicle presets.
+fn write_list(out: &mut dyn Write) -> std::io::Result<()> {
+    let width = CATALOGUE
+        .iter()
+        .chain(CONTROLLERS.iter())
+        .map(|(n, _)| n.len())
+        .max()
+        .unwrap_or(0);
+    writeln!(out, "maneuvers:")?;
+    for (n, d) in CATALOGUE {
+        writeln!(out, "  {n:<width$}  {d}")?;
+    }
+    writeln!(out, "\ncontrollers (--controller):")?;
+    for (n, d) in CONTROLLERS {
+        writeln!(out, "  {n:<width$}  {d}")?;
+    }
+    writeln!(
+        out,
+        "\nvehicles (--vehicle): the presets {}, or a parameter file (.toml)",
+        preset_names().join(", ")
+    )
+}
+
+/// Print to `out`; a closed pipe (`maneuver ... | head`) is not an error.
+fn print(
+    out: &mut dyn Write,
+    f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), CmdError> {
+    match f(out).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(CmdError::Failed(
+            anyhow::Error::new(e).context("cannot write to standard output"),
+        )),
+    }
+}
+
+/// The default output folder of a maneuver: `out/<name>`.
+pub fn default_folder(name: &str) -> PathBuf {
+    Path::new("out").join(name)
+}
