@@ -316,6 +316,15 @@ impl ConstantRadius {
 }
 
 impl Maneuver for ConstantRadius {
+    fn series_report(
+        &self,
+        vehicle: &Vehicle,
+        controller: &mut dyn Controller,
+        settings: &RunSettings,
+    ) -> Option<Report> {
+        Some(ConstantRadius::run_series(self, vehicle, controller, settings).report)
+    }
+
     fn name(&self) -> &str {
         "constant_radius"
     }

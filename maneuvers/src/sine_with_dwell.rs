@@ -882,6 +882,15 @@ fn double_integral(t: &[f64], x: &[f64], from_s: f64, span_s: f64) -> f64 {
 }
 
 impl Maneuver for SineWithDwell {
+    fn series_report(
+        &self,
+        vehicle: &Vehicle,
+        controller: &mut dyn Controller,
+        settings: &RunSettings,
+    ) -> Option<Report> {
+        Some(SineWithDwell::run_series(self, vehicle, controller, settings).report)
+    }
+
     fn name(&self) -> &str {
         "sine_with_dwell"
     }

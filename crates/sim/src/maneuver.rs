@@ -4,8 +4,10 @@
 use serde::{Deserialize, Serialize};
 use yawlab_vehicle::{Road, Vehicle, VehicleOutputs};
 
+use crate::controller::Controller;
 use crate::driver::Driver;
 use crate::path::Path;
+use crate::runner::RunSettings;
 use crate::trace::Trace;
 
 /// How a run starts: the car driving straight at a speed from a pose.
@@ -137,4 +139,15 @@ pub trait Maneuver {
     }
     /// The maneuver's metrics and verdict on a run's trace.
     fn evaluate(&self, vehicle: &Vehicle, trace: &Trace, ending: Ending) -> Report;
+    /// The maneuver's full multi-run procedure (a calibration, an amplitude or speed
+    /// series), if it has one: the report of the whole procedure, whose verdict is the
+    /// standard's. `None` (the default) for single-run maneuvers.
+    fn series_report(
+        &self,
+        _vehicle: &Vehicle,
+        _controller: &mut dyn Controller,
+        _settings: &RunSettings,
+    ) -> Option<Report> {
+        None
+    }
 }

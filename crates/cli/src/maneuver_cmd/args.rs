@@ -115,6 +115,11 @@ pub struct Cli {
     #[arg(long)]
     pub mirror: bool,
 
+    /// Run only the single trace run of a multi-run maneuver (sine_with_dwell's calibration
+    /// and amplitude series, constant_radius's speed series are skipped).
+    #[arg(long)]
+    pub single: bool,
+
     /// Run length, s, > 0 [default: the maneuver's].
     #[arg(long, value_name = "S", allow_hyphen_values = true, value_parser = parse_positive)]
     pub duration: Option<f64>,

@@ -117,7 +117,13 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), CmdError> {
         duration_s: cli.duration,
         ..RunSettings::default()
     };
-    let result = simulate(&vehicle, &*maneuver, &mut *controller, &settings);
+    let result = simulate(
+        &vehicle,
+        &*maneuver,
+        &mut *controller,
+        &settings,
+        cli.single,
+    );
 
     let run = Run {
         maneuver: &*maneuver,
@@ -146,19 +152,30 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), CmdError> {
     print(out, |out| summary::write_table(&summary, out))
 }
 
-/// Run the maneuver.
-///
-/// Hook for multi-run maneuvers: sine_with_dwell (a calibration run, then a series of
-/// amplitudes) and constant_radius (a series of speeds) will offer a `run_series`. When the
-/// maneuvers crate exposes it, dispatch to it here and write each run of the series (its
-/// trace in a sub-folder, a row of the summary); until then every maneuver runs once.
+/// Run the maneuver: once (the trace and recording), and for maneuvers with a multi-run
+/// procedure (sine_with_dwell: calibration and amplitude series; constant_radius: speed
+/// series) the whole procedure too, unless `single`: its report, the standard's verdict,
+/// then replaces the single run's, whose metrics follow it marked "trace run".
 fn simulate(
     vehicle: &Vehicle,
     maneuver: &dyn Maneuver,
     controller: &mut dyn Controller,
     settings: &RunSettings,
+    single: bool,
 ) -> RunResult {
-    yawlab_sim::run(vehicle, maneuver, controller, settings)
+    let mut result = yawlab_sim::run(vehicle, maneuver, controller, settings);
+    if !single {
+        if let Some(mut report) = maneuver.series_report(vehicle, controller, settings) {
+            for mut m in result.report.metrics.drain(..) {
+                m.name = format!("trace run: {}", m.name);
+                m.criterion = None;
+                m.pass = None;
+                report.metrics.push(m);
+            }
+            result.report = report;
+        }
+    }
+    result
 }
 
 /// Load the vehicle, with `--tire` on all four wheels if given; also the tire files' names
