@@ -270,7 +270,25 @@ fn a_run_writes_the_trace_and_the_summary() {
         .iter()
         .map(|f| f["file"].as_str().unwrap())
         .collect();
-    assert_eq!(files, ["trace.csv", "summary.json"]);
+    if cfg!(feature = "rerun") {
+        assert_eq!(files, ["trace.csv", "recording.rrd", "summary.json"]);
+        // The recording opens in the Rerun CLI of the crate's version (CI installs it).
+        let rrd = out.join("recording.rrd");
+        let verify =
+            std::process::Command::new(std::env::var("RERUN_CLI").unwrap_or("rerun".into()))
+                .args(["rrd", "verify"])
+                .arg(&rrd)
+                .env("CI", "1")
+                .output()
+                .expect("the rerun CLI runs: pip install rerun-sdk==0.36.3");
+        assert!(
+            verify.status.success(),
+            "rerun rrd verify: {}",
+            String::from_utf8_lossy(&verify.stderr)
+        );
+    } else {
+        assert_eq!(files, ["trace.csv", "summary.json"]);
+    }
 
     for needle in [
         "seed_straight",

@@ -39,8 +39,10 @@ y left, z up): see the column names of trace.csv.";
 
 const OUTPUT: &str = "\
 Output: the folder (default out/<MANEUVER>/, created) receives
-  trace.csv     every channel at every recorded step, header of channel names (time_s first)
-  summary.json  the summary below, with full-precision numbers
+  trace.csv      every channel at every recorded step, header of channel names (time_s first)
+  recording.rrd  a Rerun recording (built with the default `rerun` feature): the course and the
+                 car top-down, and the signals over time; open it with `rerun recording.rrd`
+  summary.json   the summary below, with full-precision numbers
 and a summary table is printed: the maneuver's metrics with their criteria and PASS/FAIL,
 the overall verdict, how the run ended, simulated and wall time, the real-time factor,
 the controller's call count and call times, and the files written.";

@@ -40,9 +40,44 @@ pub trait OutputWriter {
 
 /// The writers, in writing order (the JSON summary last).
 pub fn writers() -> Vec<Box<dyn OutputWriter>> {
-    // The rerun recording goes here, behind its cargo feature:
-    // #[cfg(feature = "rerun")] list.push(Box::new(RecordingWriter));
-    vec![Box::new(TraceCsv), Box::new(SummaryJson)]
+    let mut list: Vec<Box<dyn OutputWriter>> = vec![Box::new(TraceCsv)];
+    if cfg!(feature = "rerun") {
+        list.push(Box::new(RecordingRrd));
+    }
+    list.push(Box::new(SummaryJson));
+    list
+}
+
+/// `recording.rrd`: the Rerun recording (course, trajectory, outline, signals), written
+/// when the binary is built with the `rerun` feature (the default).
+pub struct RecordingRrd;
+
+impl OutputWriter for RecordingRrd {
+    fn file_name(&self) -> &'static str {
+        "recording.rrd"
+    }
+
+    fn contents(&self, _run: &Run) -> String {
+        format!(
+            "Rerun {} recording: open with `rerun recording.rrd`",
+            yawlab_record::RERUN_VERSION
+        )
+    }
+
+    fn write(&self, run: &Run, _summary: &Summary, path: &Path) -> anyhow::Result<()> {
+        let g = &run.vehicle.params().geometry;
+        yawlab_record::write_rrd(
+            path,
+            run.maneuver.name(),
+            &run.result.trace,
+            &run.maneuver.course(),
+            yawlab_record::BodyOutline {
+                length_m: g.body_length_m,
+                width_m: g.body_width_m,
+            },
+        )?;
+        Ok(())
+    }
 }
 
 /// Write every file into `folder` (which exists), in order; stops at the first error.
