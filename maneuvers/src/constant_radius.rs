@@ -343,12 +343,7 @@ impl Maneuver for ConstantRadius {
     }
 
     fn start(&self) -> Start {
-        Start {
-            speed_mps: self.speed_mps,
-            x_m: 0.0,
-            y_m: 0.0,
-            yaw_rad: 0.0,
-        }
+        Start::at_origin(self.speed_mps)
     }
 
     fn duration_s(&self) -> f64 {

@@ -195,12 +195,7 @@ impl Maneuver for SeedRun {
     }
 
     fn start(&self) -> Start {
-        Start {
-            speed_mps: self.start_speed_mps,
-            x_m: 0.0,
-            y_m: 0.0,
-            yaw_rad: 0.0,
-        }
+        Start::at_origin(self.start_speed_mps)
     }
 
     fn duration_s(&self) -> f64 {

@@ -286,12 +286,7 @@ impl Maneuver for SlowlyIncreasingSteer {
     }
 
     fn start(&self) -> Start {
-        Start {
-            speed_mps: self.speed_mps,
-            x_m: 0.0,
-            y_m: 0.0,
-            yaw_rad: 0.0,
-        }
+        Start::at_origin(self.speed_mps)
     }
 
     fn duration_s(&self) -> f64 {
@@ -915,12 +910,7 @@ impl Maneuver for SineWithDwell {
     }
 
     fn start(&self) -> Start {
-        Start {
-            speed_mps: self.speed_mps,
-            x_m: 0.0,
-            y_m: 0.0,
-            yaw_rad: 0.0,
-        }
+        Start::at_origin(self.speed_mps)
     }
 
     fn duration_s(&self) -> f64 {

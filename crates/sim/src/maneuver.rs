@@ -23,6 +23,18 @@ pub struct Start {
     pub yaw_rad: f64,
 }
 
+impl Start {
+    /// Driving straight along world x from the origin at `speed_mps`, m/s.
+    pub fn at_origin(speed_mps: f64) -> Self {
+        Self {
+            speed_mps,
+            x_m: 0.0,
+            y_m: 0.0,
+            yaw_rad: 0.0,
+        }
+    }
+}
+
 /// A cone of a course, at world (x, y), m.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Cone {

@@ -25,12 +25,7 @@ impl Maneuver for Weave {
         Road::uniform(self.mu)
     }
     fn start(&self) -> Start {
-        Start {
-            speed_mps: 20.0,
-            x_m: 0.0,
-            y_m: 0.0,
-            yaw_rad: 0.0,
-        }
+        Start::at_origin(20.0)
     }
     fn duration_s(&self) -> f64 {
         3.0
