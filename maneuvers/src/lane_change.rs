@@ -82,8 +82,8 @@
 
 use yawlab_sim::signal::{interpolate, peak_abs};
 use yawlab_sim::{
-    Cone, Course, Driver, Ending, Longitudinal, Maneuver, Metric, Path, PathFollower, Report,
-    Start, Trace,
+    Cone, Controller, Course, Driver, Ending, Longitudinal, Maneuver, Metric, Path, PathFollower,
+    Report, RunSettings, Start, Trace,
 };
 use yawlab_vehicle::{Road, Vehicle, VehicleOutputs};
 
@@ -521,7 +521,62 @@ pub struct LaneChange {
     layout: Layout,
 }
 
+/// The ISO 3888-2 result: the highest entry speed with no cone hit, from runs at rising
+/// entry speeds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpeedSearch {
+    /// Each run: entry speed (km/h), whether it passed (no cone hit, course completed), cones
+    /// hit.
+    pub runs: Vec<(f64, bool, f64)>,
+    /// The highest entry speed passed before the first failure, km/h (`None`: none passed).
+    pub highest_passing_kmh: Option<f64>,
+}
+
+/// Entry speeds tried by [`LaneChange::speed_search`]: from, to, step, km/h.
+pub const SPEED_SEARCH_KMH: (f64, f64, f64) = (40.0, 120.0, 2.0);
+
 impl LaneChange {
+    /// The same maneuver at another entry speed, m/s.
+    pub fn at_speed(&self, speed_mps: f64) -> Self {
+        let mut m = self.clone();
+        m.speed_mps = speed_mps;
+        m
+    }
+
+    /// Run at entry speeds rising by [`SPEED_SEARCH_KMH`] until the first failure after a
+    /// pass (ISO 3888-2's result is the highest speed with no cone hit).
+    pub fn speed_search(
+        &self,
+        vehicle: &Vehicle,
+        controller: &mut dyn Controller,
+        settings: &RunSettings,
+    ) -> SpeedSearch {
+        let (from, to, step) = SPEED_SEARCH_KMH;
+        let mut search = SpeedSearch {
+            runs: Vec::new(),
+            highest_passing_kmh: None,
+        };
+        let n = ((to - from) / step).round() as usize;
+        for k in 0..=n {
+            let kmh = from + step * k as f64;
+            let result = yawlab_sim::run(vehicle, &self.at_speed(kmh / 3.6), controller, settings);
+            let passed = result.report.passed() == Some(true);
+            let cones = result
+                .report
+                .metrics
+                .iter()
+                .find(|m| m.name == "cones hit")
+                .map_or(f64::NAN, |m| m.value);
+            search.runs.push((kmh, passed, cones));
+            if passed {
+                search.highest_passing_kmh = Some(kmh);
+            } else if search.highest_passing_kmh.is_some() {
+                break;
+            }
+        }
+        search
+    }
+
     /// A lane change from its figures and the options (speed, road, direction, duration).
     pub fn new(spec: LaneChangeSpec, options: &ManeuverOptions) -> Self {
         let side = options.side();
@@ -598,6 +653,46 @@ impl LaneChange {
 }
 
 impl Maneuver for LaneChange {
+    /// ISO 3888-2 only: the speed search for the highest entry speed with no cone hit; its
+    /// verdict is whether the car passes at the entry speed asked for.
+    fn series_report(
+        &self,
+        vehicle: &Vehicle,
+        controller: &mut dyn Controller,
+        settings: &RunSettings,
+    ) -> Option<Report> {
+        if self.spec.name != "obstacle_avoidance" {
+            return None;
+        }
+        let search = self.speed_search(vehicle, controller, settings);
+        let asked_kmh = self.speed_mps * 3.6;
+        let mut metrics = vec![Metric::info(
+            "highest entry speed with no cone hit",
+            search.highest_passing_kmh.unwrap_or(0.0),
+            "km/h (0: none passed)",
+        )];
+        metrics.push(Metric::check(
+            &format!("passes at the entry speed {asked_kmh:.0} km/h"),
+            search.highest_passing_kmh.unwrap_or(0.0),
+            "km/h",
+            &format!(">= {asked_kmh:.0} km/h"),
+            search
+                .highest_passing_kmh
+                .is_some_and(|v| v >= asked_kmh - 1e-9),
+        ));
+        for (kmh, passed, cones) in &search.runs {
+            metrics.push(Metric::info(
+                &format!(
+                    "{kmh:.0} km/h: cones hit{}",
+                    if *passed { "" } else { " (fail)" }
+                ),
+                *cones,
+                "cones",
+            ));
+        }
+        Some(Report { metrics })
+    }
+
     fn name(&self) -> &str {
         self.spec.name
     }

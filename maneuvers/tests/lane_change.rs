@@ -377,3 +377,42 @@ fn spec_changes_move_the_course() {
     assert!((layout.lanes[1].centre_y_m + 4.0).abs() < 1e-12);
     assert_eq!(layout.body_width_m, 1.8);
 }
+
+#[test]
+fn iso_3888_2_finds_the_highest_entry_speed_with_no_cone_hit() {
+    // ISO 3888-2's result is a speed: runs at rising entry speeds (2 km/h steps) until the
+    // first failure after a pass. The passive seed car with this driver clears the course
+    // up to the mid-50s km/h (see the measurements in the module doc of lane_change).
+    let vehicle = yawlab_vehicle::load_vehicle("seed_car").unwrap();
+    let m = LaneChange::iso_3888_2(&ManeuverOptions::default()).with_vehicle(&vehicle);
+    let settings = yawlab_sim::RunSettings::default();
+    let search = m.speed_search(&vehicle, &mut yawlab_sim::Passive, &settings);
+    let best = search.highest_passing_kmh.expect("passes at 40 km/h");
+    assert!(
+        (50.0..=64.0).contains(&best),
+        "highest passing speed {best} km/h"
+    );
+    let (last_kmh, last_passed, last_cones) = *search.runs.last().unwrap();
+    assert!(!last_passed && last_cones >= 1.0 && (last_kmh - best - 2.0).abs() < 1e-9);
+    assert!(search.runs.iter().take_while(|r| r.0 <= best).all(|r| r.1));
+    // As the maneuver's series: fails when asked for 80 km/h, passes when asked for 50.
+    use yawlab_sim::Maneuver;
+    let report = m
+        .series_report(&vehicle, &mut yawlab_sim::Passive, &settings)
+        .unwrap();
+    assert_eq!(report.passed(), Some(false));
+    let slow = LaneChange::iso_3888_2(&ManeuverOptions {
+        speed_kmh: Some(50.0),
+        ..ManeuverOptions::default()
+    })
+    .with_vehicle(&vehicle);
+    let report = slow
+        .series_report(&vehicle, &mut yawlab_sim::Passive, &settings)
+        .unwrap();
+    assert_eq!(report.passed(), Some(true));
+    // ISO 3888-1 has no series.
+    let dlc = LaneChange::iso_3888_1(&ManeuverOptions::default());
+    assert!(dlc
+        .series_report(&vehicle, &mut yawlab_sim::Passive, &settings)
+        .is_none());
+}

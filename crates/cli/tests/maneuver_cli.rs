@@ -368,3 +368,46 @@ fn the_default_folder_is_out_slash_the_maneuver() {
     assert!(dir.join("out/seed_straight/summary.json").is_file());
     assert!(stdout(&o).contains("out/seed_straight/"), "{}", stdout(&o));
 }
+
+#[test]
+fn controller_parameters_come_from_toml_and_bad_keys_are_named() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("controller_config");
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = dir.join("none.toml");
+    std::fs::write(&good, "controller = \"none\"\n").unwrap();
+    let out = dir.join("out");
+    let ok = maneuver(&[
+        "seed_straight",
+        "--duration",
+        "0.2",
+        "--controller-config",
+        good.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        ok.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "kp = 2.0\n").unwrap();
+    let err = maneuver(&[
+        "seed_straight",
+        "--controller-config",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(err.status.code(), Some(1));
+    let msg = String::from_utf8_lossy(&err.stderr);
+    assert!(msg.contains("bad.toml") && msg.contains("'kp'"), "{msg}");
+    let broken = dir.join("broken.toml");
+    std::fs::write(&broken, "kp = = 2\n").unwrap();
+    let err = maneuver(&[
+        "seed_straight",
+        "--controller-config",
+        broken.to_str().unwrap(),
+    ]);
+    assert_eq!(err.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&err.stderr).contains("broken.toml"));
+}

@@ -32,6 +32,30 @@ pub fn build_controller(name: &str) -> Option<Box<dyn Controller>> {
     }
 }
 
+/// Check a controller's parameters (the table of `--controller-config FILE.toml`) against
+/// what the controller `name` takes; the error names the key. An optional `controller =
+/// "NAME"` key must name the controller chosen.
+pub fn check_controller_config(name: &str, config: &toml::Table) -> Result<(), String> {
+    let mut keys = config.keys().filter(|k| k.as_str() != "controller");
+    if let Some(v) = config.get("controller") {
+        if v.as_str() != Some(name) {
+            return Err(format!(
+                "controller = {v} does not match --controller {name}"
+            ));
+        }
+    }
+    match name {
+        // The passive car has no parameters.
+        "none" => match keys.next() {
+            Some(k) => Err(format!(
+                "unknown key '{k}': controller 'none' takes no parameters"
+            )),
+            None => Ok(()),
+        },
+        _ => Err(format!("unknown controller '{name}'")),
+    }
+}
+
 const UNITS: &str = "\
 Units: speed in km/h, time in s, friction dimensionless (1.0 = the road the tire files were
 measured on). Traces are SI throughout (m, s, rad, N, N*m), axes ISO 8855 (x forward,
@@ -91,6 +115,11 @@ pub struct Cli {
     /// Stability controller (see --list; `none`: the passive car).
     #[arg(short, long, value_name = "NAME", default_value = DEFAULT_CONTROLLER)]
     pub controller: String,
+
+    /// The controller's parameters, a TOML table (keys as the controller documents them;
+    /// an optional `controller = "NAME"` must match --controller).
+    #[arg(long, value_name = "FILE.toml")]
+    pub controller_config: Option<std::path::PathBuf>,
 
     /// Vehicle: a preset (seed_car, sedan) or a parameter file (.toml).
     #[arg(long, value_name = "PRESET|FILE.toml", default_value = DEFAULT_VEHICLE)]

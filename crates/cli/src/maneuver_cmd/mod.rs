@@ -86,6 +86,16 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), CmdError> {
             known("controllers", &CONTROLLERS)
         ))
     })?;
+    if let Some(path) = &cli.controller_config {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            CmdError::Failed(anyhow::anyhow!("{}: cannot read: {e}", path.display()))
+        })?;
+        let table: toml::Table = text
+            .parse()
+            .map_err(|e| CmdError::Failed(anyhow::anyhow!("{}: {e}", path.display())))?;
+        args::check_controller_config(&cli.controller, &table)
+            .map_err(|e| CmdError::Failed(anyhow::anyhow!("{}: {e}", path.display())))?;
+    }
     let (vehicle, tires) = load(cli)?;
 
     let options = ManeuverOptions {
