@@ -404,12 +404,8 @@ impl Maneuver for ConstantRadius {
             ),
         ];
         if ending != Ending::Completed {
-            metrics.push(Metric::check(
-                "run completed",
-                0.0,
-                "",
+            metrics.push(Metric::incomplete(
                 "the car stays on the circle for the full duration",
-                false,
             ));
         }
         Report { metrics }

@@ -375,13 +375,7 @@ impl Maneuver for PulseSteer {
             ),
         ];
         if ending != Ending::Completed {
-            metrics.push(Metric::check(
-                "run completed",
-                0.0,
-                "",
-                "the run lasts its full duration",
-                false,
-            ));
+            metrics.push(Metric::incomplete("the run lasts its full duration"));
         }
         Report { metrics }
     }

@@ -379,13 +379,7 @@ impl Maneuver for StepSteer {
             Metric::info("TB factor", r.tb_factor_s_deg(), "s*deg"),
         ];
         if ending != Ending::Completed {
-            metrics.push(Metric::check(
-                "run completed",
-                0.0,
-                "",
-                "the run lasts its full duration",
-                false,
-            ));
+            metrics.push(Metric::incomplete("the run lasts its full duration"));
         }
         Report { metrics }
     }

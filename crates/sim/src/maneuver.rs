@@ -83,6 +83,12 @@ impl Metric {
         }
     }
 
+    /// The failing "run completed" check a maneuver adds when a run ended early;
+    /// `criterion` says what completing means for it.
+    pub fn incomplete(criterion: &str) -> Self {
+        Self::check("run completed", 0.0, "", criterion, false)
+    }
+
     /// A metric with a criterion and its verdict.
     pub fn check(name: &str, value: f64, unit: &str, criterion: &str, pass: bool) -> Self {
         Self {
