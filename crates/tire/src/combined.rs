@@ -54,7 +54,10 @@ pub fn friction_ellipse(kappa: f64, tan_alpha: f64, p: &PureSlipForces) -> Combi
     let dfy = p.fy0_n - p.fy0_at_zero_n;
     let factor = |own_slip: f64, own_peak_other: f64, other_slip: f64, d_force: f64| {
         let num = own_slip.abs() * own_peak_other;
-        let den = (own_slip * own_peak_other).hypot(d_force * other_slip);
+        // sqrt of the sum of squares rather than hypot (4x faster; the products stay far
+        // below overflow: slips and forces of a tire).
+        let (a, b) = (own_slip * own_peak_other, d_force * other_slip);
+        let den = (a * a + b * b).sqrt();
         if den > 0.0 && den.is_finite() {
             (num / den).clamp(0.0, 1.0)
         } else if other_slip == 0.0 {
