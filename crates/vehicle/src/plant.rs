@@ -32,7 +32,8 @@
 //! - Brakes: the brake torque opposes the spin. A wheel at rest is held with up to the
 //!   brake torque (static friction); a step that would reverse a braked wheel's spin ends
 //!   with the wheel locked (`Omega = 0`), so the brakes never drive a wheel backwards.
-//! - Tires: transient slip ([`yawlab_tire::transient`]) with the tire's relaxation lengths.
+//! - Tires: transient slip ([`yawlab_tire::transient`]) with the tire's relaxation lengths
+//!   (at the loads of the start of each step, shared by its RK4 stages).
 //!   At standstill the slip states integrate the slip displacement, so each tire is a
 //!   carcass spring (`K / sigma`) that holds a parked car on a grade. Below VXLOW a damper
 //!   fades in beside that spring (damping ratio [`LOW_SPEED_DAMPING_RATIO`] of the corner
@@ -51,7 +52,7 @@
 use yawlab_tire::slip::low_speed_factor;
 use yawlab_tire::slip::rolling_direction;
 use yawlab_tire::transient::TransientSlip;
-use yawlab_tire::{SlipMode, Tire, TireInput, TireModel};
+use yawlab_tire::{RelaxationLengths, SlipMode, Tire, TireInput, TireModel};
 
 use crate::corner::{FL, FR, RL, RR};
 use crate::input::VehicleInput;
@@ -117,6 +118,8 @@ struct Commands {
 
 /// Everything one evaluation of the equations produces.
 struct Evaluation {
+    /// Relaxation lengths used for the tires, m.
+    lengths: [RelaxationLengths; 4],
     rates: [f64; STATE_LEN],
     outputs: VehicleOutputs,
     /// Torque on each wheel other than the brake, N*m (for the static brake hold).
@@ -217,7 +220,8 @@ impl Vehicle {
         // A braked wheel that would stop within this step, and that the brake can hold, is
         // locked now: the stages then all see the static hold instead of a brake torque
         // that flips sign as the spin crosses zero (which would chatter).
-        let first = self.evaluate(&start, &cmd, road);
+        let first = self.evaluate(&start, &cmd, road, None);
+        let lengths = first.lengths;
         let mut k1 = first.rates;
         let mut locked_any = false;
         for i in 0..4 {
@@ -233,16 +237,16 @@ impl Vehicle {
             }
         }
         if locked_any {
-            k1 = self.evaluate(&start, &cmd, road).rates;
+            k1 = self.evaluate(&start, &cmd, road, Some(&lengths)).rates;
         }
         let x0 = start.to_array();
         let t0 = start.time_s;
         let s2 = VehicleState::from_array(&axpy(&x0, &k1, 0.5 * dt_s), t0 + 0.5 * dt_s);
-        let k2 = self.evaluate(&s2, &cmd, road).rates;
+        let k2 = self.evaluate(&s2, &cmd, road, Some(&lengths)).rates;
         let s3 = VehicleState::from_array(&axpy(&x0, &k2, 0.5 * dt_s), t0 + 0.5 * dt_s);
-        let k3 = self.evaluate(&s3, &cmd, road).rates;
+        let k3 = self.evaluate(&s3, &cmd, road, Some(&lengths)).rates;
         let s4 = VehicleState::from_array(&axpy(&x0, &k3, dt_s), t0 + dt_s);
-        let k4 = self.evaluate(&s4, &cmd, road).rates;
+        let k4 = self.evaluate(&s4, &cmd, road, Some(&lengths)).rates;
         let mut x1 = x0;
         for j in 0..STATE_LEN {
             x1[j] += dt_s / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
@@ -257,7 +261,8 @@ impl Vehicle {
             if start.brake_torque_nm[i] > 0.0
                 && (reversed
                     || broke_free && {
-                        let e = self.evaluate(&next.with_wheel_locked(i), &cmd, road);
+                        let e =
+                            self.evaluate(&next.with_wheel_locked(i), &cmd, road, Some(&lengths));
                         e.wheel_torque_nm[i].abs() <= next.brake_torque_nm[i]
                     })
             {
@@ -296,7 +301,7 @@ impl Vehicle {
         road: &Road,
     ) -> VehicleOutputs {
         let cmd = self.commands(input);
-        self.evaluate(state, &cmd, road).outputs
+        self.evaluate(state, &cmd, road, None).outputs
     }
 
     /// Time derivative of the integrated states at a state with given inputs, in the order
@@ -308,7 +313,7 @@ impl Vehicle {
         road: &Road,
     ) -> [f64; STATE_LEN] {
         let cmd = self.commands(input);
-        self.evaluate(state, &cmd, road).rates
+        self.evaluate(state, &cmd, road, None).rates
     }
 
     /// Kinetic energy of the vehicle (translation, yaw, roll, pitch, wheel spin, and the
@@ -391,7 +396,16 @@ impl Vehicle {
     }
 
     /// The equations of motion at one state.
-    fn evaluate(&self, s: &VehicleState, cmd: &Commands, road: &Road) -> Evaluation {
+    /// `lengths`: the tires' relaxation lengths to use; `None` computes them at this
+    /// state's loads (the RK4 stages of a step share the first stage's: the loads hardly
+    /// change within a step, and the tire's relaxation-length formula is costly).
+    fn evaluate(
+        &self,
+        s: &VehicleState,
+        cmd: &Commands,
+        road: &Road,
+        lengths: Option<&[RelaxationLengths; 4]>,
+    ) -> Evaluation {
         let p = &self.params;
         let d = &self.derived;
         let m = p.mass.mass_kg;
@@ -461,6 +475,10 @@ impl Vehicle {
         let mut sum_fy = 0.0;
         let mut sum_mz = 0.0;
         let mut wheel_torque = [0.0; 4];
+        let mut used_lengths = [RelaxationLengths {
+            longitudinal_m: 0.0,
+            lateral_m: 0.0,
+        }; 4];
         let relax = p.tires.slip_dynamics == SlipDynamicsParam::Relaxation;
         for i in 0..4 {
             let tire = &self.tires[i];
@@ -532,7 +550,11 @@ impl Vehicle {
             if relax {
                 // Lengths at no less than a quarter of the static load: a lifting wheel
                 // would otherwise relax faster than the step can follow.
-                let lengths = tire.relaxation_lengths(fz[i].max(0.25 * d.static_load_n[i]));
+                let lengths = match lengths {
+                    Some(l) => l[i],
+                    None => tire.relaxation_lengths(fz[i].max(0.25 * d.static_load_n[i])),
+                };
+                used_lengths[i] = lengths;
                 let rate = s.tire_slip[i].derivative_with_speed(vsx, vcy, vcx.abs(), &lengths);
                 rates[14 + i] = rate.kappa;
                 rates[18 + i] = rate.tan_alpha;
@@ -618,6 +640,7 @@ impl Vehicle {
             rates,
             outputs,
             wheel_torque_nm: wheel_torque,
+            lengths: used_lengths,
         }
     }
 
