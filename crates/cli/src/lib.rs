@@ -15,6 +15,19 @@ pub mod info;
 pub mod maneuver_cmd;
 pub mod tire_cmd;
 
+/// The exit status of a command's run: 0 on success or a closed output pipe, else the error
+/// (with its causes) on stderr and 1. Usage errors never get here: clap exits with 2.
+pub fn finish(result: anyhow::Result<()>) -> std::process::ExitCode {
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) if is_broken_pipe(&e) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", error_message(&e));
+            std::process::ExitCode::from(1)
+        }
+    }
+}
+
 /// True when an error is a closed output pipe (`tire eval ... | head`): not worth reporting.
 pub fn is_broken_pipe(err: &anyhow::Error) -> bool {
     err.chain().any(|e| {

@@ -14,12 +14,5 @@ fn main() -> ExitCode {
             .exit();
     }
     let stdout = std::io::stdout();
-    match run(&cli, &mut stdout.lock()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) if yawlab_cli::is_broken_pipe(&e) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {}", yawlab_cli::error_message(&e));
-            ExitCode::from(1)
-        }
-    }
+    yawlab_cli::finish(run(&cli, &mut stdout.lock()))
 }
