@@ -9,6 +9,7 @@
 //! | `step_steer` | ISO 7401 step steer |
 //! | `pulse_steer` | ISO 7401 pulse steer |
 //! | `constant_radius` | ISO 4138 steady-state circular driving |
+//! | `split_mu_braking` | ISO 14512 straight-ahead braking on split friction, open loop |
 //! | `seed_straight` | the seed paper's Figure 8: equal rear torques, no steering |
 //! | `seed_torque_split` | the seed paper's Figure 9: unequal rear torques, no steering |
 #![warn(missing_docs)]
@@ -20,19 +21,21 @@ mod options;
 pub mod pulse_steer;
 pub mod seed;
 pub mod sine_with_dwell;
+pub mod split_mu_braking;
 pub mod step_steer;
 
 pub use options::ManeuverOptions;
 use yawlab_sim::Maneuver;
 
 /// The maneuvers by name, in catalogue order, with a one-line description each.
-pub const CATALOGUE: [(&str, &str); 8] = [
+pub const CATALOGUE: [(&str, &str); 9] = [
     ("lane_change", "ISO 3888-1 double lane change, closed loop, 80 km/h"),
     ("obstacle_avoidance", "ISO 3888-2 obstacle avoidance (moose test), closed loop, 80 km/h, throttle released"),
     ("sine_with_dwell", "FMVSS 126 sine with dwell: calibration, amplitude series, stability and responsiveness criteria"),
     ("step_steer", "ISO 7401 step steer: response times, overshoot, TB factor"),
     ("pulse_steer", "ISO 7401 pulse steer: yaw-rate frequency response"),
     ("constant_radius", "ISO 4138 steady-state circular driving: understeer gradient"),
+    ("split_mu_braking", "ISO 14512 straight-ahead braking on split mu, open loop, 100 km/h: yaw, deviation, stopping distance"),
     ("seed_straight", "seed paper Fig. 8: equal drive torque on both rear wheels, no steering"),
     ("seed_torque_split", "seed paper Fig. 9: unequal rear drive torques, no steering"),
 ];
@@ -54,6 +57,7 @@ pub fn build(name: &str, options: &ManeuverOptions) -> Option<Box<dyn Maneuver>>
         "step_steer" => Box::new(step_steer::StepSteer::new(options)),
         "pulse_steer" => Box::new(pulse_steer::PulseSteer::new(options)),
         "constant_radius" => Box::new(constant_radius::ConstantRadius::new(options)),
+        "split_mu_braking" => Box::new(split_mu_braking::SplitMuBraking::new(options)),
         "seed_straight" => Box::new(seed::SeedRun::straight(options)),
         "seed_torque_split" => Box::new(seed::SeedRun::torque_split(options)),
         _ => return None,

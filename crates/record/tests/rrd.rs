@@ -57,6 +57,7 @@ fn synthetic_trace(n: usize, dt_s: f64) -> Trace {
         let extras = SampleExtras {
             yaw_rate_reference_radps: r,
             lateral_error_m: 0.1 * (t * 0.7).sin(),
+            ..Default::default()
         };
         trace.push(&o, &input, &command, &extras);
     }

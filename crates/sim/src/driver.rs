@@ -22,6 +22,21 @@ pub enum Longitudinal {
     Coast,
     /// A fixed drive torque per wheel, N*m (FL, FR, RL, RR), for open-loop torque runs.
     WheelTorques([f64; 4]),
+    /// Hold `speed_mps` (as [`Longitudinal::HoldSpeed`]) until `brake_start_s`, then an
+    /// open-loop brake application: no drive torque, and per wheel a brake torque ramped
+    /// linearly from 0 at `brake_start_s` to `brake_torque_nm` at `brake_start_s + ramp_s`
+    /// and held there (a full pedal for straight-line and split-mu braking runs). The
+    /// torques are the driver's request; the plant's actuators lag and clamp them.
+    HoldThenBrake {
+        /// Speed held before braking, m/s.
+        speed_mps: f64,
+        /// Time the brake application starts, s.
+        brake_start_s: f64,
+        /// Brake application time, 0 to the full torques, s (0: a step).
+        ramp_s: f64,
+        /// Full brake torque per wheel, N*m (FL, FR, RL, RR).
+        brake_torque_nm: [f64; 4],
+    },
 }
 
 /// A driver: turns the vehicle's state into a request for steering, drive and brakes.
@@ -159,6 +174,24 @@ impl Pedals {
             }
             Longitudinal::Coast => ([0.0; 4], [0.0; 4], None),
             Longitudinal::WheelTorques(t) => (t, [0.0; 4], None),
+            Longitudinal::HoldThenBrake {
+                speed_mps,
+                brake_start_s,
+                ramp_s,
+                brake_torque_nm,
+            } => {
+                if state.time_s < brake_start_s {
+                    let (d, b) = self.speed.torques(speed_mps, state.vx_mps, dt);
+                    (d, b, Some(speed_mps))
+                } else {
+                    let applied = if ramp_s > 0.0 {
+                        ((state.time_s - brake_start_s) / ramp_s).clamp(0.0, 1.0)
+                    } else {
+                        1.0
+                    };
+                    ([0.0; 4], brake_torque_nm.map(|t| applied * t), None)
+                }
+            }
         }
     }
 }
@@ -266,5 +299,70 @@ impl Driver for OpenLoop {
             brake_torque_nm: brake,
             target_speed_mps: target,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn car() -> CarFigures {
+        CarFigures {
+            mass_kg: 1000.0,
+            wheelbase_m: 2.5,
+            cg_to_rear_m: 1.25,
+            steering_ratio: 15.0,
+            wheel_radius_m: 0.3,
+            driven: [false, false, true, true],
+            brake_share: [0.25; 4],
+            max_steering_wheel_rad: 9.0,
+        }
+    }
+
+    fn at(time_s: f64, vx_mps: f64) -> VehicleState {
+        VehicleState {
+            time_s,
+            vx_mps,
+            ..VehicleState::default()
+        }
+    }
+
+    #[test]
+    fn hold_then_brake_holds_the_speed_then_ramps_the_brake_torques_in() {
+        let full = [1000.0, 1000.0, 500.0, 500.0];
+        let brake = Longitudinal::HoldThenBrake {
+            speed_mps: 20.0,
+            brake_start_s: 0.5,
+            ramp_s: 0.2,
+            brake_torque_nm: full,
+        };
+        let mut pedals = Pedals::new(car(), brake);
+        let mut hold = Pedals::new(car(), Longitudinal::HoldSpeed(20.0));
+        // Before the brake start: exactly the speed hold.
+        for (t, v) in [(0.0, 20.0), (0.1, 19.5), (0.3, 20.4), (0.49, 19.9)] {
+            assert_eq!(
+                pedals.request(&at(t, v)),
+                hold.request(&at(t, v)),
+                "t = {t}"
+            );
+        }
+        // From the brake start: no drive, the brakes ramped in linearly, then held.
+        for (t, applied) in [(0.5, 0.0), (0.55, 0.25), (0.6, 0.5), (0.7, 1.0), (3.0, 1.0)] {
+            let (drive, brake, target) = pedals.request(&at(t, 15.0));
+            assert_eq!(drive, [0.0; 4], "t = {t}");
+            assert_eq!(target, None, "t = {t}");
+            for (b, f) in brake.iter().zip(full) {
+                assert!((b - applied * f).abs() < 1e-9, "t = {t}: {brake:?}");
+            }
+        }
+        // A ramp of 0 is a step.
+        let step = Longitudinal::HoldThenBrake {
+            speed_mps: 20.0,
+            brake_start_s: 0.5,
+            ramp_s: 0.0,
+            brake_torque_nm: full,
+        };
+        let mut pedals = Pedals::new(car(), step);
+        assert_eq!(pedals.request(&at(0.5, 20.0)).1, full);
     }
 }

@@ -6,6 +6,8 @@
 //!   speed controller) and [`OpenLoop`] steering-wheel profiles.
 //! - [`Maneuver`]: the driver's inputs, road, start, course, duration and the maneuver's
 //!   own metrics ([`Report`]).
+//! - [`SensorModel`]: what the controller measures: production sensors (noise, bias,
+//!   quantisation, seeded) or ideal ones (with the true sideslip).
 //! - [`run`]: steps plant, driver and controller deterministically, records a [`Trace`] of
 //!   every channel and stops early on a spin or when the maneuver says the car left the
 //!   course.
@@ -16,12 +18,18 @@ mod driver;
 mod maneuver;
 mod path;
 mod runner;
+pub mod sensors;
 pub mod signal;
 mod trace;
 
-pub use controller::{ActuatorCommand, Controller, DriverRequest, Passive, Sensors};
+pub use controller::{
+    ActuatorCommand, Controller, ControllerTelemetry, DriverRequest, Passive, Sensors,
+};
 pub use driver::{Driver, Longitudinal, OpenLoop, PathFollower, SpeedController};
 pub use maneuver::{Cone, Course, Ending, Maneuver, Metric, Report, Start};
 pub use path::{Path, Projection};
 pub use runner::{run, ControllerTiming, RunResult, RunSettings};
-pub use trace::{channel_names, SampleExtras, Trace, VEHICLE_CHANNELS, WHEEL_CHANNELS};
+pub use sensors::{SensorModel, SensorSpec};
+pub use trace::{
+    channel_names, SampleExtras, Trace, CONTROLLER_CHANNELS, VEHICLE_CHANNELS, WHEEL_CHANNELS,
+};

@@ -6,8 +6,9 @@ use serde::{Deserialize, Serialize};
 use yawlab_vehicle::bicycle::SingleTrack;
 use yawlab_vehicle::{Road, Vehicle, VehicleInput, DEFAULT_STEP_S};
 
-use crate::controller::{ActuatorCommand, Controller, Sensors};
-use crate::maneuver::{Ending, Maneuver, Report};
+use crate::controller::{ActuatorCommand, Controller, ControllerTelemetry};
+use crate::maneuver::{Ending, Maneuver, Metric, Report};
+use crate::sensors::{SensorModel, Truth};
 use crate::trace::{SampleExtras, Trace};
 
 /// How to run.
@@ -23,6 +24,8 @@ pub struct RunSettings {
     pub road: Option<Road>,
     /// Run for this long instead of the maneuver's duration, s.
     pub duration_s: Option<f64>,
+    /// What the controller's sensors report (default: production sensors, seed 0).
+    pub sensors: SensorModel,
 }
 
 impl Default for RunSettings {
@@ -33,6 +36,7 @@ impl Default for RunSettings {
             spin_sideslip_rad: 1.0,
             road: None,
             duration_s: None,
+            sensors: SensorModel::default(),
         }
     }
 }
@@ -63,6 +67,8 @@ pub struct RunResult {
     pub wall_s: f64,
     /// Controller timing.
     pub controller: ControllerTiming,
+    /// The controller's own figures over the run ([`Controller::statistics`]).
+    pub controller_statistics: Vec<Metric>,
 }
 
 impl RunResult {
@@ -97,6 +103,8 @@ pub fn run(
     let steps = (duration / dt).round() as u64;
 
     let mut state = vehicle.initial_state(start.speed_mps, start.x_m, start.y_m, start.yaw_rad);
+    let mut sensors = settings.sensors.start();
+    let mut telemetry = ControllerTelemetry::default();
     let mut input = VehicleInput::default();
     let mut command = ActuatorCommand::default();
     let mut outputs = vehicle.outputs(&state, &input, &road);
@@ -108,19 +116,20 @@ pub fn run(
     for k in 0..=steps {
         let request = driver.update(&state, &outputs);
         if k % control_every == 0 {
-            let sensors = Sensors {
+            let reading = sensors.measure(&Truth {
                 time_s: state.time_s,
-                speed_mps: state.vx_mps,
+                vx_mps: state.vx_mps,
                 yaw_rate_radps: state.yaw_rate_radps,
                 ax_mps2: outputs.ax_mps2,
                 ay_mps2: outputs.ay_mps2,
                 steering_wheel_angle_rad: request.steering_wheel_angle_rad,
                 wheel_speed_radps: state.wheel_speed_radps,
-                sideslip_estimate_rad: Some(state.sideslip_rad()),
-            };
+                sideslip_rad: state.sideslip_rad(),
+            });
             let t0 = Instant::now();
-            command = controller.update(&sensors, &request);
+            command = controller.update(&reading, &request);
             let took = t0.elapsed();
+            telemetry = controller.telemetry();
             controller_time += took;
             timing.calls += 1;
             timing.max_s = timing.max_s.max(took.as_secs_f64());
@@ -152,6 +161,7 @@ pub fn run(
                     .path
                     .as_ref()
                     .map_or(0.0, |p| p.project(state.x_m, state.y_m).lateral_m),
+                telemetry,
             };
             trace.push(&outputs, &input, &command, &extras);
         }
@@ -180,5 +190,6 @@ pub fn run(
         ending,
         wall_s,
         controller: timing,
+        controller_statistics: controller.statistics(),
     }
 }

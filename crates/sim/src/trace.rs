@@ -4,10 +4,11 @@ use std::io::Write;
 
 use yawlab_vehicle::{Corner, VehicleInput, VehicleOutputs};
 
-use crate::controller::ActuatorCommand;
+use crate::controller::{ActuatorCommand, ControllerTelemetry};
 
-/// Names of the vehicle-level channels, in column order (after them come the per-wheel
-/// channels of [`WHEEL_CHANNELS`] for fl, fr, rl, rr).
+/// Names of the vehicle-level channels, in column order (after them come the
+/// [`CONTROLLER_CHANNELS`], then the per-wheel channels of [`WHEEL_CHANNELS`] for fl, fr,
+/// rl, rr).
 pub const VEHICLE_CHANNELS: [&str; 18] = [
     "time_s",
     "x_m",
@@ -29,8 +30,21 @@ pub const VEHICLE_CHANNELS: [&str; 18] = [
     "lateral_error_m",
 ];
 
+/// What the controller reported at its last call ([`ControllerTelemetry`], held between
+/// calls), in column order.
+pub const CONTROLLER_CHANNELS: [&str; 8] = [
+    "controller_yaw_rate_reference_radps",
+    "controller_sideslip_estimate_rad",
+    "controller_mu_estimate",
+    "yaw_moment_request_nm",
+    "yaw_moment_applied_nm",
+    "solver_status",
+    "solver_iterations",
+    "solver_time_s",
+];
+
 /// Per-wheel channels: each name has `{w}` replaced by fl, fr, rl, rr.
-pub const WHEEL_CHANNELS: [&str; 9] = [
+pub const WHEEL_CHANNELS: [&str; 11] = [
     "fz_{w}_n",
     "fx_{w}_n",
     "fy_{w}_n",
@@ -40,11 +54,17 @@ pub const WHEEL_CHANNELS: [&str; 9] = [
     "drive_torque_{w}_nm",
     "brake_torque_{w}_nm",
     "mu_{w}",
+    "drive_delta_{w}_nm",
+    "brake_delta_{w}_nm",
 ];
 
 /// All channel names, in column order.
 pub fn channel_names() -> Vec<String> {
-    let mut names: Vec<String> = VEHICLE_CHANNELS.iter().map(|s| s.to_string()).collect();
+    let mut names: Vec<String> = VEHICLE_CHANNELS
+        .iter()
+        .chain(CONTROLLER_CHANNELS.iter())
+        .map(|s| s.to_string())
+        .collect();
     for c in Corner::ALL {
         for w in WHEEL_CHANNELS {
             names.push(w.replace("{w}", c.short_name()));
@@ -60,6 +80,8 @@ pub struct SampleExtras {
     pub yaw_rate_reference_radps: f64,
     /// Distance from the maneuver's path, m (0 without a path).
     pub lateral_error_m: f64,
+    /// What the controller reported at its last call.
+    pub telemetry: ControllerTelemetry,
 }
 
 /// A run's channels as columns of equal length.
@@ -146,8 +168,19 @@ impl Trace {
             command.steer_addition_rad,
             extras.lateral_error_m,
         ];
+        let t = &extras.telemetry;
+        let controller = [
+            t.yaw_rate_reference_radps,
+            t.sideslip_estimate_rad,
+            t.mu_estimate,
+            t.yaw_moment_request_nm,
+            t.yaw_moment_applied_nm,
+            t.solver_status,
+            t.solver_iterations,
+            t.solver_time_s,
+        ];
         let mut k = 0;
-        for v in vehicle {
+        for v in vehicle.into_iter().chain(controller) {
             self.columns[k].push(v);
             k += 1;
         }
@@ -163,6 +196,8 @@ impl Trace {
                 w.drive_torque_nm[i],
                 w.brake_torque_nm[i],
                 w.mu[i],
+                command.drive_torque_delta_nm[i],
+                command.brake_torque_delta_nm[i],
             ] {
                 self.columns[k].push(v);
                 k += 1;

@@ -2,8 +2,7 @@
 
 use std::path::PathBuf;
 
-use clap::Parser;
-use yawlab_sim::{Controller, Passive};
+use clap::{Parser, ValueEnum};
 
 use crate::grid;
 
@@ -15,46 +14,6 @@ pub const DEFAULT_CONTROLLER: &str = "none";
 
 /// Plant step used when `--step` is not given, s.
 pub const DEFAULT_STEP_S: f64 = yawlab_vehicle::DEFAULT_STEP_S;
-
-/// The controllers by name, with a one-line description each (`--controller NAME`).
-pub const CONTROLLERS: [(&str, &str); 1] = [("none", "no stability controller: the passive car")];
-
-/// Names of the controllers, in [`CONTROLLERS`] order.
-pub fn controller_names() -> Vec<&'static str> {
-    CONTROLLERS.iter().map(|(n, _)| *n).collect()
-}
-
-/// A controller by name; `None` for an unknown name (the caller lists [`controller_names`]).
-pub fn build_controller(name: &str) -> Option<Box<dyn Controller>> {
-    match name {
-        "none" => Some(Box::new(Passive)),
-        _ => None,
-    }
-}
-
-/// Check a controller's parameters (the table of `--controller-config FILE.toml`) against
-/// what the controller `name` takes; the error names the key. An optional `controller =
-/// "NAME"` key must name the controller chosen.
-pub fn check_controller_config(name: &str, config: &toml::Table) -> Result<(), String> {
-    let mut keys = config.keys().filter(|k| k.as_str() != "controller");
-    if let Some(v) = config.get("controller") {
-        if v.as_str() != Some(name) {
-            return Err(format!(
-                "controller = {v} does not match --controller {name}"
-            ));
-        }
-    }
-    match name {
-        // The passive car has no parameters.
-        "none" => match keys.next() {
-            Some(k) => Err(format!(
-                "unknown key '{k}': controller 'none' takes no parameters"
-            )),
-            None => Ok(()),
-        },
-        _ => Err(format!("unknown controller '{name}'")),
-    }
-}
 
 const UNITS: &str = "\
 Units: speed in km/h, time in s, friction dimensionless (1.0 = the road the tire files were
@@ -121,7 +80,16 @@ pub struct Cli {
     #[arg(long, value_name = "FILE.toml")]
     pub controller_config: Option<std::path::PathBuf>,
 
-    /// Vehicle: a preset (seed_car, sedan) or a parameter file (.toml).
+    /// What the controller measures: production sensors (noise, bias, quantisation; no
+    /// sideslip) or ideal ones (the true signals and the true sideslip).
+    #[arg(long, value_enum, default_value_t = SensorChoice::Production)]
+    pub sensors: SensorChoice,
+
+    /// Seed of the production sensors' noise (a run is bit-identical for the same seed).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub seed: u64,
+
+    /// Vehicle: a preset (seed_car, sedan, ev_awd) or a parameter file (.toml).
     #[arg(long, value_name = "PRESET|FILE.toml", default_value = DEFAULT_VEHICLE)]
     pub vehicle: String,
 
@@ -168,6 +136,25 @@ pub struct Cli {
     /// Output folder, created if needed [default: out/<MANEUVER>].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+}
+
+/// `--sensors`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SensorChoice {
+    /// Noisy, biased, quantised signals at automotive levels; no sideslip.
+    Production,
+    /// The plant's true signals and sideslip.
+    Ideal,
+}
+
+impl SensorChoice {
+    /// The sensor model, with the noise seed.
+    pub fn model(self, seed: u64) -> yawlab_sim::SensorModel {
+        match self {
+            Self::Production => yawlab_sim::SensorModel::production(seed),
+            Self::Ideal => yawlab_sim::SensorModel::ideal(),
+        }
+    }
 }
 
 /// One finite number > 0.
@@ -261,14 +248,5 @@ mod tests {
             let msg = e.to_string();
             assert!(msg.contains(opt) && msg.contains(val), "{msg}");
         }
-    }
-
-    #[test]
-    fn every_listed_controller_builds() {
-        for name in controller_names() {
-            let c = build_controller(name).expect(name);
-            assert_eq!(c.name(), name);
-        }
-        assert!(build_controller("esc9000").is_none());
     }
 }

@@ -24,9 +24,9 @@ use yawlab_tire::Tire;
 use yawlab_vehicle::{load_vehicle_parts, preset_names, Vehicle, VehicleError};
 
 pub use args::Cli;
-use args::{build_controller, CONTROLLERS};
 use output::{writers, Run};
 use summary::{ending_name, road_words, Summary};
+use yawlab_controllers::{ConfigError, CONTROLLERS};
 
 /// Why the command failed.
 #[derive(Debug)]
@@ -79,24 +79,32 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), CmdError> {
             known("maneuvers", &CATALOGUE)
         )));
     }
-    let mut controller = build_controller(&cli.controller).ok_or_else(|| {
-        CmdError::Usage(format!(
+    if !CONTROLLERS.iter().any(|(n, _)| *n == cli.controller) {
+        return Err(CmdError::Usage(format!(
             "unknown controller '{}'; {}",
             cli.controller,
             known("controllers", &CONTROLLERS)
-        ))
-    })?;
-    if let Some(path) = &cli.controller_config {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            CmdError::Failed(anyhow::anyhow!("{}: cannot read: {e}", path.display()))
-        })?;
-        let table: toml::Table = text
-            .parse()
-            .map_err(|e| CmdError::Failed(anyhow::anyhow!("{}: {e}", path.display())))?;
-        args::check_controller_config(&cli.controller, &table)
-            .map_err(|e| CmdError::Failed(anyhow::anyhow!("{}: {e}", path.display())))?;
+        )));
     }
+    let (config, config_path) = match &cli.controller_config {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                CmdError::Failed(anyhow::anyhow!("{}: cannot read: {e}", path.display()))
+            })?;
+            let table: toml::Table = text
+                .parse()
+                .map_err(|e| CmdError::Failed(anyhow::anyhow!("{}: {e}", path.display())))?;
+            (table, path.display().to_string())
+        }
+        None => (toml::Table::new(), String::new()),
+    };
     let (vehicle, tires) = load(cli)?;
+    let mut controller =
+        yawlab_controllers::build(&cli.controller, &vehicle, &config).map_err(|e| match e {
+            ConfigError::UnknownController { .. } => CmdError::Usage(e.to_string()),
+            e if config_path.is_empty() => CmdError::Failed(anyhow::anyhow!("{e}")),
+            e => CmdError::Failed(anyhow::anyhow!("{config_path}: {e}")),
+        })?;
 
     let options = ManeuverOptions {
         speed_kmh: cli.speed,
@@ -125,6 +133,7 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), CmdError> {
         dt_s: cli.step,
         record_every: usize::try_from(cli.record_every).unwrap_or(usize::MAX),
         duration_s: cli.duration,
+        sensors: cli.sensors.model(cli.seed),
         ..RunSettings::default()
     };
     let result = simulate(
@@ -290,6 +299,17 @@ fn summarise(
         controller: summary::ControllerInfo {
             name: controller.name().to_string(),
             rate_hz: controller.rate_hz(),
+            config: cli
+                .controller_config
+                .as_ref()
+                .map(|p| p.display().to_string()),
+            sensors: settings.sensors.name().to_string(),
+            sensor_seed: match settings.sensors {
+                yawlab_sim::SensorModel::Production { seed, .. } => Some(seed),
+                yawlab_sim::SensorModel::Ideal => None,
+            },
+            true_sideslip_given: settings.sensors == yawlab_sim::SensorModel::Ideal,
+            statistics: result.controller_statistics.clone(),
         },
         road,
         start,

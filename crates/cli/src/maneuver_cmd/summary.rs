@@ -92,6 +92,17 @@ pub struct ControllerInfo {
     pub name: String,
     /// Update rate, Hz.
     pub rate_hz: f64,
+    /// The parameter file given with `--controller-config` (`null`: the defaults).
+    pub config: Option<String>,
+    /// The sensors it had: `production` or `ideal`.
+    pub sensors: String,
+    /// Seed of the production sensors' noise (`null` for ideal sensors).
+    pub sensor_seed: Option<u64>,
+    /// True when the controller was given the plant's true sideslip (ideal sensors).
+    pub true_sideslip_given: bool,
+    /// The controller's own figures over the trace run (activity, yaw moments, solver
+    /// statuses, ...).
+    pub statistics: Vec<Metric>,
 }
 
 /// Timing of the run.
@@ -244,6 +255,14 @@ pub fn write_table(s: &Summary, out: &mut dyn Write) -> io::Result<()> {
         "controller",
         &format!("{} ({} Hz)", s.controller.name, s.controller.rate_hz),
     )?;
+    let sensors = match (s.controller.sensors.as_str(), s.controller.sensor_seed) {
+        ("ideal", _) => "ideal (true signals; the controller is given the true sideslip)".into(),
+        (name, Some(seed)) => {
+            format!("{name} (noise, bias, quantisation; seed {seed}; sideslip estimated)")
+        }
+        (name, None) => name.to_string(),
+    };
+    line(out, "sensors", &sensors)?;
     line(out, "road", &road_words(&s.road))?;
     let speed_kmh = s.start.speed_mps * 3.6;
     line(
@@ -299,6 +318,13 @@ pub fn write_table(s: &Summary, out: &mut dyn Write) -> io::Result<()> {
             micros(c.max_s)
         ),
     )?;
+    if !s.controller.statistics.is_empty() {
+        writeln!(out)?;
+        writeln!(out, "controller ({}, trace run):", s.controller.name)?;
+        for m in &s.controller.statistics {
+            writeln!(out, "  {:<34} {} {}", m.name, format_value(m.value), m.unit)?;
+        }
+    }
     writeln!(out)?;
 
     let folder = if s.folder.ends_with(std::path::MAIN_SEPARATOR) || s.folder.ends_with('/') {
@@ -454,6 +480,11 @@ mod tests {
             controller: ControllerInfo {
                 name: "none".into(),
                 rate_hz: 100.0,
+                config: None,
+                sensors: "production".into(),
+                sensor_seed: Some(0),
+                true_sideslip_given: false,
+                statistics: Vec::new(),
             },
             road: Road::uniform(0.3),
             start: Start {

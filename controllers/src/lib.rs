@@ -1,0 +1,87 @@
+//! yawlab's stability controllers, on the [`yawlab_sim::Controller`] interface.
+//!
+//! | name | what it is |
+//! |---|---|
+//! | `none` | no stability controller: the passive car |
+//! | `pid` | yaw-rate PID ESC with a sideslip override ([`pid`]) |
+//! | `lqr` | gain-scheduled LQR on the single-track model ([`lqr`]) |
+//! | `mpc` | torque-vectoring linear time-varying MPC solved by clarabel ([`mpc`]) |
+//!
+//! A controller is built from the vehicle it drives and a TOML table of parameters
+//! ([`build`]): every parameter has a default, a unit and a valid range ([`params`]); a
+//! wrong key or value is refused naming the key ([`ConfigError`]).
+//!
+//! Shared pieces: what the controller knows of the car ([`car`]), the sideslip and
+//! friction estimator ([`estimator`]), the yaw-rate reference, sideslip bound and
+//! statistics ([`core`]), and the yaw-moment allocation with its wheel-slip limiter
+//! ([`allocation`]).
+#![warn(missing_docs)]
+
+pub mod allocation;
+pub mod car;
+pub mod config;
+pub mod core;
+pub mod estimator;
+pub mod lqr;
+pub mod pid;
+
+pub use config::{ConfigError, ParamKind, ParamSpec, Params};
+
+use yawlab_sim::{Controller, Passive};
+use yawlab_vehicle::Vehicle;
+
+/// The controllers by name, with one line on what each is.
+pub const CONTROLLERS: [(&str, &str); 3] = [
+    ("none", "no stability controller: the passive car"),
+    (
+        "pid",
+        "yaw-rate PID ESC: sideslip override, speed-scheduled gains, differential braking / torque vectoring",
+    ),
+    (
+        "lqr",
+        "LQR on the single-track model (sideslip and yaw-rate error, yaw moment), gain-scheduled with speed",
+    ),
+];
+
+/// Names of the controllers, in [`CONTROLLERS`] order.
+pub fn names() -> Vec<&'static str> {
+    CONTROLLERS.iter().map(|(n, _)| *n).collect()
+}
+
+/// The parameters of a controller (the common ones first), or `None` for an unknown name.
+pub fn params(name: &str) -> Option<Vec<ParamSpec>> {
+    let own: &[ParamSpec] = match name {
+        "none" => return Some(Vec::new()),
+        "pid" => &pid::PARAMS,
+        "lqr" => &lqr::PARAMS,
+        _ => return None,
+    };
+    Some(core::COMMON_PARAMS.iter().chain(own).copied().collect())
+}
+
+/// Build the controller `name` for `vehicle`, with the parameters of `config` (a TOML
+/// table; missing keys take their defaults, an optional `controller = "NAME"` must match).
+pub fn build(
+    name: &str,
+    vehicle: &Vehicle,
+    config: &toml::Table,
+) -> Result<Box<dyn Controller>, ConfigError> {
+    let specs = params(name).ok_or_else(|| ConfigError::UnknownController {
+        name: name.into(),
+        known: names().join(", "),
+    })?;
+    let p = Params::read(name, &specs, config)?;
+    if name == "none" {
+        return Ok(Box::new(Passive));
+    }
+    let car = car::Car::of(vehicle);
+    let core = core::Core::new(car, &p);
+    Ok(match name {
+        "pid" => Box::new(pid::Pid::new(core, &p)),
+        "lqr" => Box::new(lqr::Lqr::new(core, &p).map_err(|why| ConfigError::Vehicle {
+            controller: name.into(),
+            why,
+        })?),
+        _ => unreachable!("params() knows only the names above"),
+    })
+}

@@ -1,0 +1,284 @@
+//! `pid`: the yaw-rate PID ESC, the classical baseline a production ESC resembles.
+//!
+//! ```text
+//! e      = r_ref - r                                  (yaw-rate error, rad/s)
+//! e_db   = sign(e) max(|e| - deadband, 0)             (deadband, continuous)
+//! g(v)   = speed schedule: gain_at_low_speed at v <= low_speed_mps, 1 at v >= high_speed_mps,
+//!          linear between
+//! M_yaw  = g(v) (kp e_db + ki integral(e_db) + kd d(e_db)/dt)
+//! M_beta = sideslip_gain (beta - clamp(beta, -b, b)),  b = sideslip_threshold * atan(0.02 mu g)
+//! M_z    = clamp(M_yaw + M_beta, -max_yaw_moment_nm, max_yaw_moment_nm)
+//! ```
+//!
+//! - Sideslip override: while the sideslip is beyond its threshold, a yaw-rate term that
+//!   would turn the car further into the slide (the opposite sign of `M_beta`) is dropped.
+//! - Anti-windup: the integral is clamped to `integral_limit_nm` of moment, it does not grow
+//!   while the allocation cannot deliver the moment asked for (conditional integration), and
+//!   it decays with 0.5 s inside the deadband.
+//! - The derivative is of the error, through a first-order filter of 20 ms.
+//! - Below `min_speed_mps` the controller is idle and its integral cleared.
+//!
+//! The moment is allocated by [`crate::allocation`] (motors and/or brakes, `allocation`).
+//! Sideslip: the shared estimator's ([`crate::estimator`]); friction: configured `mu`,
+//! lowered by the estimator when `estimate_mu`.
+
+use yawlab_sim::{
+    ActuatorCommand, Controller, ControllerTelemetry, DriverRequest, Metric, Sensors,
+};
+
+use crate::config::{ParamSpec, Params};
+use crate::core::{Core, Reference};
+use crate::estimator::Estimate;
+
+/// The PID's own parameters (after [`crate::core::COMMON_PARAMS`]).
+pub const PARAMS: [ParamSpec; 11] = [
+    ParamSpec::number(
+        "kp",
+        "N*m/(rad/s)",
+        25000.0,
+        0.0,
+        1e6,
+        "proportional gain on the yaw-rate error",
+    ),
+    ParamSpec::number(
+        "ki",
+        "N*m/rad",
+        50000.0,
+        0.0,
+        1e7,
+        "integral gain (yaw-rate error integrated over time)",
+    ),
+    ParamSpec::number("kd", "N*m/(rad/s^2)", 300.0, 0.0, 1e5, "derivative gain"),
+    ParamSpec::number(
+        "deadband_radps",
+        "rad/s",
+        0.03,
+        0.0,
+        1.0,
+        "yaw-rate error the controller ignores",
+    ),
+    ParamSpec::number(
+        "sideslip_gain",
+        "N*m/rad",
+        150000.0,
+        0.0,
+        1e7,
+        "yaw moment per rad of sideslip beyond its threshold",
+    ),
+    ParamSpec::number(
+        "sideslip_threshold",
+        "-",
+        0.5,
+        0.05,
+        1.0,
+        "share of the sideslip bound atan(0.02 mu g) where the sideslip term starts",
+    ),
+    ParamSpec::number(
+        "low_speed_mps",
+        "m/s",
+        10.0,
+        0.0,
+        100.0,
+        "speed of the low end of the gain schedule",
+    ),
+    ParamSpec::number(
+        "high_speed_mps",
+        "m/s",
+        30.0,
+        0.0,
+        100.0,
+        "speed of the high end of the gain schedule (gain factor 1)",
+    ),
+    ParamSpec::number(
+        "gain_at_low_speed",
+        "-",
+        1.5,
+        0.0,
+        10.0,
+        "gain factor at and below low_speed_mps",
+    ),
+    ParamSpec::number(
+        "integral_limit_nm",
+        "N*m",
+        3000.0,
+        0.0,
+        1e5,
+        "largest moment of the integral term",
+    ),
+    ParamSpec::number(
+        "max_yaw_moment_nm",
+        "N*m",
+        10000.0,
+        0.0,
+        1e5,
+        "largest yaw moment asked of the allocation",
+    ),
+];
+
+/// The yaw-rate PID ESC.
+#[derive(Clone, Debug)]
+pub struct Pid {
+    core: Core,
+    /// Gains and limits, as configured.
+    pub gains: PidGains,
+    integral: f64,
+    last_error: f64,
+    derivative: f64,
+    saturated: bool,
+    first: bool,
+}
+
+/// The PID's gains and limits (see the module documentation for their meaning).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PidGains {
+    /// N*m/(rad/s).
+    pub kp: f64,
+    /// N*m/rad.
+    pub ki: f64,
+    /// N*m/(rad/s^2).
+    pub kd: f64,
+    /// rad/s.
+    pub deadband_radps: f64,
+    /// N*m/rad.
+    pub sideslip_gain: f64,
+    /// Share of the bound, dimensionless.
+    pub sideslip_threshold: f64,
+    /// m/s.
+    pub low_speed_mps: f64,
+    /// m/s.
+    pub high_speed_mps: f64,
+    /// Dimensionless.
+    pub gain_at_low_speed: f64,
+    /// N*m.
+    pub integral_limit_nm: f64,
+    /// N*m.
+    pub max_yaw_moment_nm: f64,
+}
+
+impl PidGains {
+    /// From checked parameters.
+    pub fn from_params(p: &Params) -> Self {
+        Self {
+            kp: p.number("kp"),
+            ki: p.number("ki"),
+            kd: p.number("kd"),
+            deadband_radps: p.number("deadband_radps"),
+            sideslip_gain: p.number("sideslip_gain"),
+            sideslip_threshold: p.number("sideslip_threshold"),
+            low_speed_mps: p.number("low_speed_mps"),
+            high_speed_mps: p.number("high_speed_mps"),
+            gain_at_low_speed: p.number("gain_at_low_speed"),
+            integral_limit_nm: p.number("integral_limit_nm"),
+            max_yaw_moment_nm: p.number("max_yaw_moment_nm"),
+        }
+    }
+
+    /// The gain factor of the speed schedule at `v_mps`.
+    pub fn schedule(&self, v_mps: f64) -> f64 {
+        let (lo, hi) = (
+            self.low_speed_mps,
+            self.high_speed_mps.max(self.low_speed_mps),
+        );
+        if v_mps <= lo || hi == lo {
+            if v_mps >= hi {
+                1.0
+            } else {
+                self.gain_at_low_speed
+            }
+        } else if v_mps >= hi {
+            1.0
+        } else {
+            let t = (v_mps - lo) / (hi - lo);
+            self.gain_at_low_speed + t * (1.0 - self.gain_at_low_speed)
+        }
+    }
+}
+
+impl Pid {
+    /// A PID for a car, with checked parameters (common and own).
+    pub fn new(core: Core, params: &Params) -> Self {
+        Self {
+            core,
+            gains: PidGains::from_params(params),
+            integral: 0.0,
+            last_error: 0.0,
+            derivative: 0.0,
+            saturated: false,
+            first: true,
+        }
+    }
+
+    /// The yaw moment the law asks for, N*m (also used by the MPC as its fallback).
+    pub fn moment(&mut self, s: &Sensors, e: &Estimate, r: &Reference) -> f64 {
+        let g = &self.gains;
+        let dt = self.core.dt_s;
+        let error = r.yaw_rate_radps - s.yaw_rate_radps;
+        let e_db = error.signum() * (error.abs() - g.deadband_radps).max(0.0);
+        let k = g.schedule(e.vx_mps);
+        if e_db == 0.0 {
+            self.integral *= (-dt / 0.5).exp();
+        } else if !self.saturated {
+            self.integral += e_db * dt;
+        }
+        if g.ki > 0.0 {
+            let limit = g.integral_limit_nm / (g.ki * k.max(1e-9));
+            self.integral = self.integral.clamp(-limit, limit);
+        }
+        let raw = if self.first {
+            0.0
+        } else {
+            (e_db - self.last_error) / dt
+        };
+        self.first = false;
+        self.last_error = e_db;
+        let alpha = dt / (0.02 + dt);
+        self.derivative += alpha * (raw - self.derivative);
+        let mut yaw = k * (g.kp * e_db + g.ki * self.integral + g.kd * self.derivative);
+        let b = g.sideslip_threshold * r.sideslip_bound_rad;
+        let excess = e.sideslip_rad - e.sideslip_rad.clamp(-b, b);
+        let beta = g.sideslip_gain * excess;
+        if excess != 0.0 && yaw * excess < 0.0 {
+            yaw = 0.0;
+        }
+        (yaw + beta).clamp(-g.max_yaw_moment_nm, g.max_yaw_moment_nm)
+    }
+
+    fn clear(&mut self) {
+        self.integral = 0.0;
+        self.last_error = 0.0;
+        self.derivative = 0.0;
+        self.saturated = false;
+        self.first = true;
+    }
+}
+
+impl Controller for Pid {
+    fn name(&self) -> &str {
+        "pid"
+    }
+
+    fn reset(&mut self) {
+        self.core.reset();
+        self.clear();
+    }
+
+    fn update(&mut self, s: &Sensors, driver: &DriverRequest) -> ActuatorCommand {
+        let (e, r) = self.core.observe(s);
+        if !self.core.active_speed(&e) {
+            self.clear();
+            return ActuatorCommand::default();
+        }
+        let mz = self.moment(s, &e, &r);
+        let a = self.core.allocate(mz, s, driver, &e, &r);
+        self.saturated = (a.yaw_moment_nm - mz).abs() > 0.1 * mz.abs() + 1.0;
+        a.command
+    }
+
+    fn telemetry(&self) -> ControllerTelemetry {
+        self.core.telemetry
+    }
+
+    fn statistics(&self) -> Vec<Metric> {
+        self.core.statistics()
+    }
+}
