@@ -49,8 +49,9 @@ pub struct Car {
     pub brake_time_constant_s: f64,
     /// The linear single-track model at the static loads.
     pub single_track: SingleTrack,
-    /// Front and rear tires (left side), for linearisation and peak friction.
-    pub tires: [Tire; 2],
+    /// The four tires (FL, FR, RL, RR), each mounted on its side, for the MPC's
+    /// linearisation.
+    pub tires: [Tire; 4],
 }
 
 impl Car {
@@ -87,7 +88,7 @@ impl Car {
             motor_time_constant_s: p.powertrain.time_constant_s,
             brake_time_constant_s: p.brakes.time_constant_s,
             single_track: SingleTrack::from_vehicle(vehicle),
-            tires: [vehicle.tire(0).clone(), vehicle.tire(2).clone()],
+            tires: std::array::from_fn(|i| vehicle.tire(i).clone()),
         }
     }
 

@@ -2,7 +2,7 @@
 //! yaw-rate reference and sideslip bound, the allocation, the common parameters, and the
 //! telemetry and statistics they report.
 
-use yawlab_sim::{ActuatorCommand, ControllerTelemetry, DriverRequest, Metric, Sensors};
+use yawlab_sim::{ControllerTelemetry, DriverRequest, Metric, Sensors};
 
 use crate::allocation::{Actuators, Allocation, Allocator};
 use crate::car::Car;
@@ -165,7 +165,14 @@ impl Core {
     pub fn record(&mut self, requested_nm: f64, a: &Allocation) {
         self.telemetry.yaw_moment_request_nm = requested_nm;
         self.telemetry.yaw_moment_applied_nm = a.yaw_moment_nm;
-        let busy = a.command != ActuatorCommand::default();
+        // A command of more than 10 N*m at some wheel (noise-level commands are not
+        // activity).
+        let c = &a.command;
+        let busy = c
+            .drive_torque_delta_nm
+            .iter()
+            .chain(&c.brake_torque_delta_nm)
+            .any(|t| t.abs() > 10.0);
         if busy {
             self.tally.active += 1;
         }

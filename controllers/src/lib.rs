@@ -23,6 +23,7 @@ pub mod config;
 pub mod core;
 pub mod estimator;
 pub mod lqr;
+pub mod mpc;
 pub mod pid;
 
 pub use config::{ConfigError, ParamKind, ParamSpec, Params};
@@ -31,7 +32,7 @@ use yawlab_sim::{Controller, Passive};
 use yawlab_vehicle::Vehicle;
 
 /// The controllers by name, with one line on what each is.
-pub const CONTROLLERS: [(&str, &str); 3] = [
+pub const CONTROLLERS: [(&str, &str); 4] = [
     ("none", "no stability controller: the passive car"),
     (
         "pid",
@@ -40,6 +41,10 @@ pub const CONTROLLERS: [(&str, &str); 3] = [
     (
         "lqr",
         "LQR on the single-track model (sideslip and yaw-rate error, yaw moment), gain-scheduled with speed",
+    ),
+    (
+        "mpc",
+        "torque-vectoring LTV MPC on the single-track model with the car's Magic Formula axle forces, one clarabel QP per step",
     ),
 ];
 
@@ -54,6 +59,7 @@ pub fn params(name: &str) -> Option<Vec<ParamSpec>> {
         "none" => return Some(Vec::new()),
         "pid" => &pid::PARAMS,
         "lqr" => &lqr::PARAMS,
+        "mpc" => &mpc::PARAMS,
         _ => return None,
     };
     Some(core::COMMON_PARAMS.iter().chain(own).copied().collect())
@@ -82,6 +88,20 @@ pub fn build(
             controller: name.into(),
             why,
         })?),
+        "mpc" => {
+            let fallback = (p.word("fallback") == "pid").then(|| {
+                let specs = params("pid").unwrap_or_default();
+                let defaults = Params::read("pid", &specs, &toml::Table::new())
+                    .expect("the PID's defaults are valid");
+                pid::Pid::new(core.clone(), &defaults)
+            });
+            Box::new(
+                mpc::Mpc::new(core, &p, fallback).map_err(|why| ConfigError::Vehicle {
+                    controller: name.into(),
+                    why,
+                })?,
+            )
+        }
         _ => unreachable!("params() knows only the names above"),
     })
 }

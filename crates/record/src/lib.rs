@@ -14,15 +14,23 @@
 //! - `world/…`: the top-down 2D view. The course (cones, lane boundaries, reference path) and
 //!   the car's whole trajectory are static; the car's outline at its heading is logged on the
 //!   timeline (at most [`BODY_RATE_HZ`]), so scrubbing the time moves the car.
-//! - `signals/…`: time series at every sample of the trace, in display units (degrees, km/h).
+//! - `signals/…`: time series at every sample of the trace, in display units (degrees, km/h,
+//!   ms), including what the controller did: its yaw-rate reference and sideslip estimate
+//!   (beside the vehicle's), the yaw moment it asked for and applied, its friction estimate,
+//!   solver status, iterations and time, and per wheel the drive and brake torque changes it
+//!   commanded (beside the torques acting at the wheels). For the passive car these are 0.
 //!
 //! Rerun's 2D views draw y downwards, so 2D positions are logged as `(x_m, -y_m)`: the view
 //! then shows the ground as seen from above with the ISO axes (x right, y up, a left turn
 //! turns left on screen). A hovered point's y reads with the opposite sign.
 //!
 //! The file also carries a default layout (a Rerun blueprint): the 2D view beside tabs of
-//! plots (steering, speed, yaw rate, body slip, lateral acceleration, and one tab per wheel
-//! quantity with the four wheels). The viewer's own layout changes override it.
+//! plots: "vehicle" (steering, speed, yaw rate with the references, sideslip with the
+//! controller's estimate, lateral acceleration, distance from the path), "controller" (yaw
+//! moment requested and applied, the commanded drive and brake torque changes of the four
+//! wheels, the friction estimate), "solver" (status, iterations, time), and "wheel torques",
+//! "tire forces" and "tire slips" (one plot per wheel quantity with the four wheels). The
+//! viewer's own layout changes override it.
 #![warn(missing_docs)]
 
 use std::path::{Path, PathBuf};
@@ -166,11 +174,38 @@ macro_rules! wheel_signals {
                 scale: DEG,
                 label: concat!($W, " alpha"),
             },
+            Signal {
+                path: concat!("signals/wheels/", $w, "/drive_torque_nm"),
+                channel: concat!("drive_torque_", $w, "_nm"),
+                scale: 1.0,
+                label: concat!($W, " drive torque"),
+            },
+            Signal {
+                path: concat!("signals/wheels/", $w, "/brake_torque_nm"),
+                channel: concat!("brake_torque_", $w, "_nm"),
+                scale: 1.0,
+                label: concat!($W, " brake torque"),
+            },
+            Signal {
+                path: concat!("signals/wheels/", $w, "/drive_delta_nm"),
+                channel: concat!("drive_delta_", $w, "_nm"),
+                scale: 1.0,
+                label: concat!($W, " drive-torque change"),
+            },
+            Signal {
+                path: concat!("signals/wheels/", $w, "/brake_delta_nm"),
+                channel: concat!("brake_delta_", $w, "_nm"),
+                scale: 1.0,
+                label: concat!($W, " brake-torque change"),
+            },
         ]
     };
 }
 
-const VEHICLE_SIGNALS: [Signal; 9] = [
+/// Signals of each wheel (one [`wheel_signals!`] row).
+const WHEEL_SIGNAL_COUNT: usize = 9;
+
+const VEHICLE_SIGNALS: [Signal; 11] = [
     Signal {
         path: "signals/steering/steering_wheel_angle_deg",
         channel: "steering_wheel_angle_rad",
@@ -208,10 +243,22 @@ const VEHICLE_SIGNALS: [Signal; 9] = [
         label: "yaw-rate reference",
     },
     Signal {
-        path: "signals/sideslip_deg",
+        path: "signals/yaw_rate/controller_reference_degps",
+        channel: "controller_yaw_rate_reference_radps",
+        scale: DEG,
+        label: "controller's yaw-rate reference",
+    },
+    Signal {
+        path: "signals/sideslip/true_deg",
         channel: "sideslip_rad",
         scale: DEG,
         label: "sideslip",
+    },
+    Signal {
+        path: "signals/sideslip/estimate_deg",
+        channel: "controller_sideslip_estimate_rad",
+        scale: DEG,
+        label: "controller's sideslip estimate",
     },
     Signal {
         path: "signals/lateral_acceleration_mps2",
@@ -227,7 +274,48 @@ const VEHICLE_SIGNALS: [Signal; 9] = [
     },
 ];
 
-const WHEEL_SIGNALS: [[Signal; 5]; 4] = [
+/// What the controller reported (`yawlab_sim::CONTROLLER_CHANNELS`); its per-wheel torque
+/// changes are among the wheel signals. All zero for the passive car.
+const CONTROLLER_SIGNALS: [Signal; 6] = [
+    Signal {
+        path: "signals/yaw_moment/requested_nm",
+        channel: "yaw_moment_request_nm",
+        scale: 1.0,
+        label: "requested yaw moment",
+    },
+    Signal {
+        path: "signals/yaw_moment/applied_nm",
+        channel: "yaw_moment_applied_nm",
+        scale: 1.0,
+        label: "applied yaw moment",
+    },
+    Signal {
+        path: "signals/controller/mu_estimate",
+        channel: "controller_mu_estimate",
+        scale: 1.0,
+        label: "controller's friction estimate",
+    },
+    Signal {
+        path: "signals/controller/solver_status",
+        channel: "solver_status",
+        scale: 1.0,
+        label: "solver status",
+    },
+    Signal {
+        path: "signals/controller/solver_iterations",
+        channel: "solver_iterations",
+        scale: 1.0,
+        label: "solver iterations",
+    },
+    Signal {
+        path: "signals/controller/solver_time_ms",
+        channel: "solver_time_s",
+        scale: 1000.0,
+        label: "solver time",
+    },
+];
+
+const WHEEL_SIGNALS: [[Signal; WHEEL_SIGNAL_COUNT]; 4] = [
     wheel_signals!("fl", "FL"),
     wheel_signals!("fr", "FR"),
     wheel_signals!("rl", "RL"),
@@ -236,7 +324,10 @@ const WHEEL_SIGNALS: [[Signal; 5]; 4] = [
 
 /// Every time series of a recording, in the order of [`ENTITY_PATHS`].
 pub fn signals() -> impl Iterator<Item = &'static Signal> {
-    VEHICLE_SIGNALS.iter().chain(WHEEL_SIGNALS.iter().flatten())
+    VEHICLE_SIGNALS
+        .iter()
+        .chain(CONTROLLER_SIGNALS.iter())
+        .chain(WHEEL_SIGNALS.iter().flatten())
 }
 
 macro_rules! wheel_entities {
@@ -283,6 +374,50 @@ macro_rules! wheel_entities {
                 concat!("signals/wheels/", $w, "/alpha_deg"),
                 concat!("Scalars: ", $W, " slip angle, deg (", "alpha_", $w, "_rad)"),
             ),
+            (
+                concat!("signals/wheels/", $w, "/drive_torque_nm"),
+                concat!(
+                    "Scalars: ",
+                    $W,
+                    " drive torque acting at the wheel, N*m (",
+                    "drive_torque_",
+                    $w,
+                    "_nm)"
+                ),
+            ),
+            (
+                concat!("signals/wheels/", $w, "/brake_torque_nm"),
+                concat!(
+                    "Scalars: ",
+                    $W,
+                    " brake torque acting at the wheel, N*m (",
+                    "brake_torque_",
+                    $w,
+                    "_nm)"
+                ),
+            ),
+            (
+                concat!("signals/wheels/", $w, "/drive_delta_nm"),
+                concat!(
+                    "Scalars: ",
+                    $W,
+                    " drive-torque change the controller commands, N*m (",
+                    "drive_delta_",
+                    $w,
+                    "_nm)"
+                ),
+            ),
+            (
+                concat!("signals/wheels/", $w, "/brake_delta_nm"),
+                concat!(
+                    "Scalars: ",
+                    $W,
+                    " brake-torque change the controller commands, N*m (",
+                    "brake_delta_",
+                    $w,
+                    "_nm)"
+                ),
+            ),
         ]
     };
 }
@@ -312,7 +447,7 @@ const WORLD_ENTITIES: [(&str, &str); 5] = [
     ),
 ];
 
-const VEHICLE_ENTITIES: [(&str, &str); 9] = [
+const VEHICLE_ENTITIES: [(&str, &str); VEHICLE_SIGNALS.len()] = [
     (
         "signals/steering/steering_wheel_angle_deg",
         "Scalars: the driver's steering-wheel angle, deg (steering_wheel_angle_rad)",
@@ -339,8 +474,18 @@ const VEHICLE_ENTITIES: [(&str, &str); 9] = [
         "Scalars: the single-track model's yaw-rate reference, deg/s (yaw_rate_reference_radps)",
     ),
     (
-        "signals/sideslip_deg",
+        "signals/yaw_rate/controller_reference_degps",
+        "Scalars: the yaw-rate reference the controller used, deg/s \
+         (controller_yaw_rate_reference_radps; 0 for the passive car)",
+    ),
+    (
+        "signals/sideslip/true_deg",
         "Scalars: sideslip angle at the CG, deg (sideslip_rad)",
+    ),
+    (
+        "signals/sideslip/estimate_deg",
+        "Scalars: the sideslip the controller used (its estimate, or the true one with ideal \
+         sensors), deg (controller_sideslip_estimate_rad; 0 for the passive car)",
     ),
     (
         "signals/lateral_acceleration_mps2",
@@ -352,14 +497,49 @@ const VEHICLE_ENTITIES: [(&str, &str); 9] = [
     ),
 ];
 
-const fn entity_table() -> [(&'static str, &'static str); 34] {
-    let wheels = [
+const CONTROLLER_ENTITIES: [(&str, &str); CONTROLLER_SIGNALS.len()] = [
+    (
+        "signals/yaw_moment/requested_nm",
+        "Scalars: yaw moment the control law asked for, N*m, positive left \
+         (yaw_moment_request_nm)",
+    ),
+    (
+        "signals/yaw_moment/applied_nm",
+        "Scalars: yaw moment of the per-wheel commands applied, about the CG, N*m \
+         (yaw_moment_applied_nm)",
+    ),
+    (
+        "signals/controller/mu_estimate",
+        "Scalars: road friction the controller assumed, - (controller_mu_estimate)",
+    ),
+    (
+        "signals/controller/solver_status",
+        "Scalars: solver status: 0 no solver, 1 solved, 2 almost solved, 3 not solved \
+         (fallback applied) (solver_status)",
+    ),
+    (
+        "signals/controller/solver_iterations",
+        "Scalars: solver iterations of the controller's last call (solver_iterations)",
+    ),
+    (
+        "signals/controller/solver_time_ms",
+        "Scalars: solver time of the controller's last call, ms, wall clock (solver_time_s)",
+    ),
+];
+
+const ENTITY_COUNT: usize = WORLD_ENTITIES.len()
+    + VEHICLE_ENTITIES.len()
+    + CONTROLLER_ENTITIES.len()
+    + 4 * WHEEL_SIGNAL_COUNT;
+
+const fn entity_table() -> [(&'static str, &'static str); ENTITY_COUNT] {
+    let wheels: [[(&str, &str); WHEEL_SIGNAL_COUNT]; 4] = [
         wheel_entities!("fl", "FL"),
         wheel_entities!("fr", "FR"),
         wheel_entities!("rl", "RL"),
         wheel_entities!("rr", "RR"),
     ];
-    let mut out = [("", ""); 34];
+    let mut out = [("", ""); ENTITY_COUNT];
     let mut k = 0;
     let mut i = 0;
     while i < WORLD_ENTITIES.len() {
@@ -373,10 +553,16 @@ const fn entity_table() -> [(&'static str, &'static str); 34] {
         k += 1;
         i += 1;
     }
+    i = 0;
+    while i < CONTROLLER_ENTITIES.len() {
+        out[k] = CONTROLLER_ENTITIES[i];
+        k += 1;
+        i += 1;
+    }
     let mut w = 0;
     while w < 4 {
         i = 0;
-        while i < 5 {
+        while i < WHEEL_SIGNAL_COUNT {
             out[k] = wheels[w][i];
             k += 1;
             i += 1;
@@ -386,7 +572,7 @@ const fn entity_table() -> [(&'static str, &'static str); 34] {
     out
 }
 
-const ENTITY_TABLE: [(&str, &str); 34] = entity_table();
+const ENTITY_TABLE: [(&str, &str); ENTITY_COUNT] = entity_table();
 
 /// Every entity path a recording can hold, with what it holds (archetype, static or on the
 /// `time` timeline, unit and source channel). The course entities appear only when the

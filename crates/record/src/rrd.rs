@@ -23,6 +23,26 @@ const BODY_COLOR: [u8; 3] = [235, 60, 60];
 const WHEEL_COLORS: [[u8; 3]; 4] = [[230, 70, 70], [70, 180, 70], [70, 120, 230], [240, 160, 40]];
 const WHEELS: [&str; 4] = ["fl", "fr", "rl", "rr"];
 
+/// Plot colours of the other signals: the measured or true value, a reference, request or
+/// estimate beside it, and the controller's reference (beside the single-track one).
+const SIGNAL_COLOR: [u8; 3] = [70, 120, 230];
+const SECOND_COLOR: [u8; 3] = [240, 160, 40];
+const THIRD_COLOR: [u8; 3] = [70, 180, 70];
+
+/// The line colour of a signal: the wheel's, or by its role in a shared plot.
+fn signal_color(path: &str) -> [u8; 3] {
+    if let Some(w) = WHEELS.iter().position(|w| path.contains(&format!("/{w}/"))) {
+        return WHEEL_COLORS[w];
+    }
+    match path {
+        "signals/yaw_rate/reference_degps"
+        | "signals/sideslip/estimate_deg"
+        | "signals/yaw_moment/requested_nm" => SECOND_COLOR,
+        "signals/yaw_rate/controller_reference_degps" => THIRD_COLOR,
+        _ => SIGNAL_COLOR,
+    }
+}
+
 /// A 2D view point: world (x, y) with y flipped for Rerun's y-down 2D views.
 fn view_point((x, y): (f64, f64)) -> [f32; 2] {
     [x as f32, -y as f32]
@@ -162,17 +182,10 @@ fn log_car(rec: &RecordingStream, trace: &Trace, body: BodyOutline) -> LogResult
 fn log_signals(rec: &RecordingStream, trace: &Trace) -> LogResult {
     let time = trace.time();
     for s in signals() {
-        let mut style = SeriesLines::new().with_names([s.label]).with_widths([1.5]);
-        if let Some(w) = WHEELS
-            .iter()
-            .position(|w| s.path.contains(&format!("/{w}/")))
-        {
-            style = style.with_colors([WHEEL_COLORS[w]]);
-        } else if s.path.ends_with("reference_degps") {
-            style = style.with_colors([[240, 160, 40]]);
-        } else {
-            style = style.with_colors([[70, 120, 230]]);
-        }
+        let style = SeriesLines::new()
+            .with_names([s.label])
+            .with_widths([1.5])
+            .with_colors([signal_color(s.path)]);
         rec.log_static(s.path, &style)?;
         let values = trace.channel(s.channel).iter().map(|v| v * s.scale);
         rec.send_columns(
@@ -207,8 +220,14 @@ fn blueprint() -> Blueprint {
     let vehicle = Vertical::new([
         plot("steering, deg", "signals/steering"),
         plot("speed, km/h", "signals/speed"),
-        plot("yaw rate and reference, deg/s", "signals/yaw_rate"),
-        plot("sideslip, deg", "signals/sideslip_deg"),
+        plot(
+            "yaw rate, single-track and controller references, deg/s",
+            "signals/yaw_rate",
+        ),
+        plot(
+            "sideslip and the controller's estimate, deg",
+            "signals/sideslip",
+        ),
         plot(
             "lateral acceleration, m/s²",
             "signals/lateral_acceleration_mps2",
@@ -216,6 +235,30 @@ fn blueprint() -> Blueprint {
         plot("distance from the path, m", "signals/lateral_error_m"),
     ])
     .with_name("vehicle");
+    let controller = Vertical::new([
+        plot(
+            "yaw moment requested and applied, N·m",
+            "signals/yaw_moment",
+        ),
+        per_wheel("drive-torque change commanded, N·m", "drive_delta_nm"),
+        per_wheel("brake-torque change commanded, N·m", "brake_delta_nm"),
+        plot("friction estimate mu", "signals/controller/mu_estimate"),
+    ])
+    .with_name("controller");
+    let solver = Vertical::new([
+        plot(
+            "solver status (0 none, 1 solved, 2 almost, 3 not solved)",
+            "signals/controller/solver_status",
+        ),
+        plot("solver iterations", "signals/controller/solver_iterations"),
+        plot("solver time, ms", "signals/controller/solver_time_ms"),
+    ])
+    .with_name("solver");
+    let torques = Vertical::new([
+        per_wheel("drive torque at the wheel, N·m", "drive_torque_nm"),
+        per_wheel("brake torque at the wheel, N·m", "brake_torque_nm"),
+    ])
+    .with_name("wheel torques");
     let forces = Vertical::new([
         per_wheel("Fz, N", "fz_n"),
         per_wheel("Fx, N", "fx_n"),
@@ -231,7 +274,15 @@ fn blueprint() -> Blueprint {
     Blueprint::new(
         Horizontal::new([
             top_down.into(),
-            Tabs::new([vehicle.into(), forces.into(), slips.into()]).into(),
+            Tabs::new([
+                vehicle.into(),
+                controller.into(),
+                solver.into(),
+                torques.into(),
+                forces.into(),
+                slips.into(),
+            ])
+            .into(),
         ])
         .with_column_shares([1.0, 1.0]),
     )

@@ -8,7 +8,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use yawlab_record::{write_rrd, BodyOutline, RecordError, ENTITY_PATHS, RERUN_VERSION};
-use yawlab_sim::{ActuatorCommand, Cone, Course, Path as CoursePath, SampleExtras, Trace};
+use yawlab_sim::{
+    ActuatorCommand, Cone, ControllerTelemetry, Course, Path as CoursePath, SampleExtras, Trace,
+};
 use yawlab_vehicle::{VehicleInput, VehicleOutputs};
 
 const BODY: BodyOutline = BodyOutline {
@@ -17,8 +19,18 @@ const BODY: BodyOutline = BodyOutline {
 };
 
 /// A steady left turn: `n` samples every `dt_s`, at 20 m/s on a 40 m radius, with
-/// plausible per-wheel values.
+/// plausible per-wheel values and a controller at work (telemetry and per-wheel torque
+/// changes).
 fn synthetic_trace(n: usize, dt_s: f64) -> Trace {
+    turn_trace(n, dt_s, true)
+}
+
+/// The same turn on the passive car: every controller channel is 0.
+fn passive_trace(n: usize, dt_s: f64) -> Trace {
+    turn_trace(n, dt_s, false)
+}
+
+fn turn_trace(n: usize, dt_s: f64, controlled: bool) -> Trace {
     let (v, radius) = (20.0, 40.0);
     let r = v / radius;
     let mut trace = Trace::new();
@@ -45,19 +57,40 @@ fn synthetic_trace(n: usize, dt_s: f64) -> Trace {
             o.wheels.fy_n[w] = 2000.0 + side * 300.0;
             o.wheels.kappa[w] = 0.01 * (t * 2.0).cos();
             o.wheels.alpha_rad[w] = 0.03 + 0.002 * w as f64;
+            o.wheels.drive_torque_nm[w] = if w < 2 { 150.0 } else { 0.0 };
+            o.wheels.brake_torque_nm[w] = 0.0;
         }
         let input = VehicleInput {
             steering_wheel_angle_rad: 0.9 * (t * 0.5).sin(),
             ..Default::default()
         };
-        let command = ActuatorCommand {
-            steer_addition_rad: -0.005,
-            ..Default::default()
-        };
+        let mut command = ActuatorCommand::default();
+        let mut telemetry = ControllerTelemetry::default();
+        if controlled {
+            command.steer_addition_rad = -0.005;
+            // A brake pulse on the rear left wheel, taken off the front drive.
+            let brake = 300.0 * (t * 2.0).sin().max(0.0);
+            command.brake_torque_delta_nm = [0.0, 0.0, brake, 0.0];
+            command.drive_torque_delta_nm = [-0.2 * brake, -0.2 * brake, 0.0, 0.0];
+            for w in 0..4 {
+                o.wheels.drive_torque_nm[w] += command.drive_torque_delta_nm[w];
+                o.wheels.brake_torque_nm[w] = -command.brake_torque_delta_nm[w];
+            }
+            telemetry = ControllerTelemetry {
+                yaw_rate_reference_radps: 0.95 * r,
+                sideslip_estimate_rad: -0.012 * (t * 3.0 - 0.1).sin(),
+                mu_estimate: 0.9,
+                yaw_moment_request_nm: 400.0 * (t * 2.0).sin(),
+                yaw_moment_applied_nm: 0.8 * 400.0 * (t * 2.0).sin().max(0.0),
+                solver_status: if i % 50 == 49 { 3.0 } else { 1.0 },
+                solver_iterations: (5 + i % 7) as f64,
+                solver_time_s: 20e-6,
+            };
+        }
         let extras = SampleExtras {
             yaw_rate_reference_radps: r,
             lateral_error_m: 0.1 * (t * 0.7).sin(),
-            ..Default::default()
+            telemetry,
         };
         trace.push(&o, &input, &command, &extras);
     }
@@ -170,6 +203,37 @@ fn recording_verifies_and_lists_every_entity() {
         missing.is_empty() && extra.is_empty(),
         "entities missing: {missing:?}, not documented: {extra:?}\n`rrd stats` said:\n{stats}"
     );
+    // What the controller did, beside the vehicle's own signals.
+    let mut controller: Vec<String> = [
+        "yaw_rate/measured_degps",
+        "yaw_rate/reference_degps",
+        "yaw_rate/controller_reference_degps",
+        "sideslip/true_deg",
+        "sideslip/estimate_deg",
+        "yaw_moment/requested_nm",
+        "yaw_moment/applied_nm",
+        "controller/mu_estimate",
+        "controller/solver_status",
+        "controller/solver_iterations",
+        "controller/solver_time_ms",
+    ]
+    .iter()
+    .map(|e| format!("/signals/{e}"))
+    .collect();
+    for w in ["fl", "fr", "rl", "rr"] {
+        for q in [
+            "drive_torque_nm",
+            "brake_torque_nm",
+            "drive_delta_nm",
+            "brake_delta_nm",
+        ] {
+            controller.push(format!("/signals/wheels/{w}/{q}"));
+        }
+    }
+    let absent: Vec<&String> = controller.iter().filter(|e| !found.contains(*e)).collect();
+    assert!(absent.is_empty(), "missing {absent:?}\n{stats}");
+    // The old single sideslip entity is gone (true and estimate share a plot now).
+    assert!(!found.contains("/signals/sideslip_deg"), "{found:?}");
     // The recording's only timeline is the simulated time (the blueprint has its own).
     let indexes = section(&stats, "Num chunks per index");
     assert!(
@@ -209,6 +273,23 @@ fn recording_entities(stats: &str) -> BTreeSet<String> {
                 || p.starts_with("/container/"))
         })
         .collect()
+}
+
+/// The passive car (every controller channel 0) records the same entities.
+#[test]
+fn passive_car_recording_verifies_with_every_entity() {
+    let cli = rerun_cli();
+    let file = out_dir().join("passive.rrd");
+    let trace = passive_trace(200, 0.01);
+    for name in yawlab_sim::CONTROLLER_CHANNELS {
+        assert!(trace.channel(name).iter().all(|&v| v == 0.0), "{name}");
+    }
+    write_rrd(&file, "passive turn", &trace, &course(), BODY).unwrap();
+    rrd(&cli, &["verify"], &file);
+    let stats = rrd(&cli, &["stats"], &file);
+    let found = recording_entities(&stats);
+    let expected: BTreeSet<String> = ENTITY_PATHS.iter().map(|e| format!("/{}", e.0)).collect();
+    assert_eq!(found, expected, "`rrd stats` said:\n{stats}");
 }
 
 #[test]
