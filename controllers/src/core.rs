@@ -10,7 +10,7 @@ use crate::config::{ParamSpec, Params};
 use crate::estimator::{Estimate, Estimator};
 
 /// The parameters every controller takes (before its own).
-pub const COMMON_PARAMS: [ParamSpec; 6] = [
+pub const COMMON_PARAMS: [ParamSpec; 11] = [
     ParamSpec::number("rate_hz", "Hz", 100.0, 10.0, 1000.0, "control rate"),
     ParamSpec::number(
         "mu",
@@ -40,6 +40,43 @@ pub const COMMON_PARAMS: [ParamSpec; 6] = [
         "|longitudinal slip| beyond which the slip limiter withdraws the added torque",
     ),
     ParamSpec::number(
+        "deadband_radps",
+        "rad/s",
+        0.03,
+        0.0,
+        1.0,
+        "yaw-rate error the controller ignores (plus deadband_share of the reference)",
+    ),
+    ParamSpec::number(
+        "deadband_share",
+        "-",
+        0.1,
+        0.0,
+        1.0,
+        "share of |yaw-rate reference| added to the deadband (the model's own error)",
+    ),
+    ParamSpec::flag(
+        "reference_dynamics",
+        true,
+        "the reference follows the single-track model's yaw response (false: its steady state)",
+    ),
+    ParamSpec::number(
+        "understeer_decel_gain",
+        "-",
+        1.0,
+        0.0,
+        20.0,
+        "deceleration per (speed x yaw rate the driver asks beyond the friction bound); 0: off",
+    ),
+    ParamSpec::number(
+        "max_decel_share",
+        "-",
+        0.5,
+        0.0,
+        1.0,
+        "largest understeer deceleration, as a share of mu g",
+    ),
+    ParamSpec::number(
         "min_speed_mps",
         "m/s",
         5.0,
@@ -50,13 +87,23 @@ pub const COMMON_PARAMS: [ParamSpec; 6] = [
 ];
 
 /// The yaw-rate reference and the sideslip bound at one instant.
+///
+/// The reference is the single-track model's yaw rate for the driver's road-wheel angle at
+/// the current speed (with the vehicle's understeer gradient), limited to `0.85 mu g / v_x`
+/// ([`yawlab_vehicle::bicycle::SingleTrack::yaw_rate_reference_radps`]; Rajamani, *Vehicle
+/// Dynamics and Control*, sec. 8). With `reference_dynamics` (the default) it is the model
+/// driven through its own yaw response (the discrete single-track model stepped with the
+/// measured steering, its state held inside the bound), not its steady state: a car that
+/// is slower to yaw than the steady state only because of its inertia is not corrected.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Reference {
-    /// Reference yaw rate, rad/s: the single-track model's steady state for the driver's
-    /// road-wheel angle at the current speed, limited to `0.85 mu g / v_x`.
+    /// Reference yaw rate, rad/s.
     pub yaw_rate_radps: f64,
     /// Sideslip bound `atan(0.02 mu g)`, rad.
     pub sideslip_bound_rad: f64,
+    /// Yaw-rate error the control laws ignore, rad/s: `deadband_radps + deadband_share
+    /// |r_ref|`.
+    pub deadband_radps: f64,
 }
 
 /// Figures accumulated over a run.
@@ -81,6 +128,16 @@ pub struct Core {
     pub min_speed_mps: f64,
     /// Control period, s.
     pub dt_s: f64,
+    /// Understeer deceleration gain, dimensionless.
+    pub understeer_decel_gain: f64,
+    /// Largest understeer deceleration, share of mu g.
+    pub max_decel_share: f64,
+    /// Deadband, rad/s, and its share of the reference.
+    pub deadband: (f64, f64),
+    /// Whether the reference follows the model's dynamics.
+    pub reference_dynamics: bool,
+    /// State of the reference model, [v_y (m/s), r (rad/s)].
+    reference_state: [f64; 2],
     /// The last call's telemetry.
     pub telemetry: ControllerTelemetry,
     tally: Tally,
@@ -102,6 +159,14 @@ impl Core {
             allocator,
             min_speed_mps: params.number("min_speed_mps"),
             dt_s: 1.0 / rate_hz,
+            understeer_decel_gain: params.number("understeer_decel_gain"),
+            max_decel_share: params.number("max_decel_share"),
+            deadband: (
+                params.number("deadband_radps"),
+                params.number("deadband_share"),
+            ),
+            reference_dynamics: params.flag("reference_dynamics"),
+            reference_state: [0.0; 2],
             telemetry: ControllerTelemetry::default(),
             tally: Tally::default(),
         }
@@ -113,19 +178,41 @@ impl Core {
         self.allocator.reset();
         self.telemetry = ControllerTelemetry::default();
         self.tally = Tally::default();
+        self.reference_state = [0.0; 2];
     }
 
     /// Estimate the state and the reference from one reading (and start this call's
     /// telemetry).
     pub fn observe(&mut self, s: &Sensors) -> (Estimate, Reference) {
         let e = self.estimator.update(s);
+        let st = &self.car.single_track;
+        let vx = e.vx_mps.max(0.0);
+        let yaw_rate = if self.reference_dynamics && vx > crate::estimator::MIN_SPEED_MPS {
+            let (ad, bd) = st.discrete(vx, self.dt_s);
+            let x = nalgebra::Vector2::new(self.reference_state[0], self.reference_state[1]);
+            let u = nalgebra::Vector2::new(e.road_wheel_angle_rad, 0.0);
+            let next = ad * x + bd * u;
+            let bound = yawlab_vehicle::bicycle::YAW_RATE_BOUND_FACTOR
+                * e.mu.max(0.0)
+                * yawlab_vehicle::GRAVITY_MPS2
+                / vx;
+            // Beyond the bound both states are scaled back together, so the model stays a
+            // state it could be in (its sideslip does not wind up behind a clamped yaw rate).
+            let scale = if next[1].abs() > bound {
+                bound / next[1].abs()
+            } else {
+                1.0
+            };
+            self.reference_state = [next[0] * scale, next[1] * scale];
+            self.reference_state[1]
+        } else {
+            self.reference_state = [0.0; 2];
+            st.yaw_rate_reference_radps(vx, e.road_wheel_angle_rad, e.mu)
+        };
         let r = Reference {
-            yaw_rate_radps: self.car.single_track.yaw_rate_reference_radps(
-                e.vx_mps.max(0.0),
-                e.road_wheel_angle_rad,
-                e.mu,
-            ),
+            yaw_rate_radps: yaw_rate,
             sideslip_bound_rad: Car::sideslip_bound_rad(e.mu),
+            deadband_radps: self.deadband.0 + self.deadband.1 * yaw_rate.abs(),
         };
         self.telemetry = ControllerTelemetry {
             yaw_rate_reference_radps: r.yaw_rate_radps,
@@ -137,13 +224,156 @@ impl Core {
         (e, r)
     }
 
+    /// The reference over a horizon: `(beta_ref, r_ref)` (rad, rad/s) at steps 1..=n of
+    /// `dt_s` ahead, with the road-wheel angle `delta0 + rate * t` (rad, rad/s). With
+    /// `reference_dynamics` the reference model is stepped on from its current state (the
+    /// sideslip reference its `v_y / v_x`); otherwise each step takes the steady state
+    /// (the sideslip reference scaled like the bounded yaw rate). Both bounded: the yaw rate
+    /// by `0.85 mu g / v_x`, the sideslip by `atan(0.02 mu g)`. Fills `out` (cleared first).
+    pub fn reference_trajectory(
+        &self,
+        e: &Estimate,
+        rate_radps: f64,
+        n: usize,
+        out: &mut Vec<(f64, f64)>,
+    ) {
+        out.clear();
+        let st = &self.car.single_track;
+        let vx = e.vx_mps.max(crate::estimator::MIN_SPEED_MPS);
+        let bound_r = yawlab_vehicle::bicycle::YAW_RATE_BOUND_FACTOR
+            * e.mu.max(0.0)
+            * yawlab_vehicle::GRAVITY_MPS2
+            / vx;
+        let bound_b = Car::sideslip_bound_rad(e.mu);
+        let delta0 = e.road_wheel_angle_rad;
+        if self.reference_dynamics {
+            let (ad, bd) = st.discrete(vx, self.dt_s);
+            let mut x = nalgebra::Vector2::new(self.reference_state[0], self.reference_state[1]);
+            for k in 1..=n {
+                let u = nalgebra::Vector2::new(delta0 + rate_radps * self.dt_s * k as f64, 0.0);
+                x = ad * x + bd * u;
+                if x[1].abs() > bound_r {
+                    x *= bound_r / x[1].abs();
+                }
+                out.push(((x[0] / vx).clamp(-bound_b, bound_b), x[1]));
+            }
+        } else {
+            for k in 1..=n {
+                let d = delta0 + rate_radps * self.dt_s * k as f64;
+                let r_ss = st.steady_state_yaw_rate_radps(vx, d);
+                let r = r_ss.clamp(-bound_r, bound_r);
+                let scale = if r_ss.abs() > 1e-9 { r / r_ss } else { 1.0 };
+                let b = st.steady_state_sideslip_rad(vx, d) * scale;
+                out.push((b.clamp(-bound_b, bound_b), r));
+            }
+        }
+    }
+
+    /// The sideslip reference now, rad: the reference model's `v_y / v_x` with
+    /// `reference_dynamics`, else the steady state scaled like the bounded yaw rate; within
+    /// `atan(0.02 mu g)`.
+    pub fn sideslip_reference_rad(&self, e: &Estimate, r: &Reference) -> f64 {
+        let st = &self.car.single_track;
+        let vx = e.vx_mps.max(crate::estimator::MIN_SPEED_MPS);
+        let b = if self.reference_dynamics {
+            self.reference_state[0] / vx
+        } else {
+            let r_ss = st.steady_state_yaw_rate_radps(vx, e.road_wheel_angle_rad);
+            let scale = if r_ss.abs() > 1e-9 {
+                (r.yaw_rate_radps / r_ss).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            st.steady_state_sideslip_rad(vx, e.road_wheel_angle_rad) * scale
+        };
+        b.clamp(-r.sideslip_bound_rad, r.sideslip_bound_rad)
+    }
+
     /// True when the speed is high enough to act.
     pub fn active_speed(&self, e: &Estimate) -> bool {
         e.vx_mps >= self.min_speed_mps.max(crate::estimator::MIN_SPEED_MPS)
     }
 
-    /// Allocate a requested yaw moment and record it (oversteer: the moment opposes the
-    /// reference yaw rate, or the car yaws beyond it).
+    /// The deceleration the understeer intervention asks for, m/s^2 (>= 0): when the
+    /// driver's steering asks for a steady-state yaw rate beyond the friction bound of the
+    /// reference, `a = understeer_decel_gain * v_x * (|r_ss(delta)| - 0.85 mu g / v_x)`, at most
+    /// `max_decel_share * mu g`. Slowing down is what lets an understeering car make the
+    /// turn (the bound `0.85 mu g / v_x` rises as `v_x` falls); production ESC systems do
+    /// it with engine-torque reduction and braking (van Zanten, SAE 2000-01-1633). Only
+    /// while the car understeers (yaw rate no faster than the reference, sideslip within
+    /// half its bound).
+    pub fn understeer_decel_mps2(&self, s: &Sensors, e: &Estimate, r: &Reference) -> f64 {
+        let st = &self.car.single_track;
+        if e.vx_mps <= crate::estimator::MIN_SPEED_MPS {
+            return 0.0;
+        }
+        // Only while the car understeers: it yaws no faster than the reference, the same
+        // way, and its sideslip is within half its bound (braking an oversteering car would
+        // take grip from its rear axle).
+        let understeering = s.yaw_rate_radps * r.yaw_rate_radps >= 0.0
+            && s.yaw_rate_radps.abs() <= r.yaw_rate_radps.abs() + r.deadband_radps
+            && e.sideslip_rad.abs() <= 0.5 * r.sideslip_bound_rad;
+        if !understeering {
+            return 0.0;
+        }
+        let asked = st.steady_state_yaw_rate_radps(e.vx_mps, e.road_wheel_angle_rad);
+        let bound =
+            yawlab_vehicle::bicycle::YAW_RATE_BOUND_FACTOR * e.mu * yawlab_vehicle::GRAVITY_MPS2
+                / e.vx_mps;
+        let excess = (asked.abs() - bound).max(0.0);
+        (self.understeer_decel_gain * e.vx_mps * excess)
+            .min(self.max_decel_share * e.mu * yawlab_vehicle::GRAVITY_MPS2)
+    }
+
+    /// Turn the yaw-control force changes `df_yaw` (N) into the command: add the understeer
+    /// deceleration (the driver's drive torque cut, the front wheels braked in proportion to
+    /// their estimated loads), keep everything within the wheels' limits, and pass it
+    /// through the slip limiter. Records it; `requested_nm` is the yaw moment the law
+    /// asked for.
+    pub fn finish(
+        &mut self,
+        requested_nm: f64,
+        df_yaw: [f64; 4],
+        s: &Sensors,
+        driver: &DriverRequest,
+        e: &Estimate,
+        r: &Reference,
+    ) -> Allocation {
+        let decel = self.understeer_decel_mps2(s, e, r);
+        let a = if decel > 0.0 {
+            let cut = DriverRequest {
+                drive_torque_nm: driver.drive_torque_nm.map(|t| t.min(0.0)),
+                ..*driver
+            };
+            let bounds = self.allocator.force_bounds(&cut, e);
+            // On the front wheels: braking them takes grip from the front axle, which
+            // steadies the car; braking the rear would take it from the rear.
+            let front = e.wheel_load_n[0] + e.wheel_load_n[1];
+            let df: [f64; 4] = std::array::from_fn(|i| {
+                let brake = if i < 2 {
+                    self.car.mass_kg * decel * e.wheel_load_n[i] / front
+                } else {
+                    0.0
+                };
+                (df_yaw[i] - brake).clamp(bounds[i].0, bounds[i].1)
+            });
+            let mut a = self.allocator.apply_forces(df, &cut, e, s, self.dt_s);
+            for i in 0..4 {
+                a.command.drive_torque_delta_nm[i] +=
+                    cut.drive_torque_nm[i] - driver.drive_torque_nm[i];
+            }
+            a
+        } else {
+            self.allocator.apply_forces(df_yaw, driver, e, s, self.dt_s)
+        };
+        self.telemetry.deceleration_request_mps2 = decel;
+        self.record(requested_nm, &a);
+        a
+    }
+
+    /// Allocate a requested yaw moment ([`Allocator::moment_to_forces`]; oversteer: the
+    /// moment opposes the reference yaw rate, or the car's yaw rate) and
+    /// [`Core::finish`] it.
     pub fn allocate(
         &mut self,
         mz_nm: f64,
@@ -154,11 +384,15 @@ impl Core {
     ) -> Allocation {
         let oversteer =
             mz_nm * s.yaw_rate_radps.signum() < 0.0 || mz_nm * r.yaw_rate_radps.signum() < 0.0;
-        let a = self
-            .allocator
-            .allocate_moment(mz_nm, driver, e, s, oversteer, self.dt_s);
-        self.record(mz_nm, &a);
-        a
+        let bounds = self.allocator.force_bounds(driver, e);
+        let df = self.allocator.moment_to_forces(
+            mz_nm,
+            &bounds,
+            driver,
+            e.road_wheel_angle_rad,
+            oversteer,
+        );
+        self.finish(mz_nm, df, s, driver, e, r)
     }
 
     /// Record what was asked and applied in the telemetry and the tally.

@@ -27,8 +27,11 @@
 //! Configured (`mu`, the largest the controller assumes) or, with `estimate_mu`, lowered
 //! to what the car is seen to get when it is at its limit: when the measured lateral
 //! acceleration falls short of what the driver's steering asks of the linear model (the
-//! steady-state `v_x r_ss(delta)`) by more than 20 %, the tires are saturated and the
-//! friction is the used friction `sqrt(a_x^2 + a_y^2) / g`. Between such moments the
+//! steady-state `v_x r_ss(delta)`, asked) as `|asked| > 1.5 |a_y| + 1 m/s^2` while the used
+//! friction `sqrt(a_x^2 + a_y^2) / g` has stopped rising (it rises by less than 1 per
+//! second), for at least 0.3 s (so neither the lag of the car's response to a steering input
+//! nor the model's own error at high lateral acceleration is taken for saturation), the
+//! tires are saturated and the friction is the used friction. Between such moments the
 //! estimate recovers toward the configured value at 0.2 per second, and it never falls below
 //! the friction in use.
 
@@ -70,6 +73,8 @@ pub struct Estimator {
     beta: f64,
     mu: f64,
     last_time_s: Option<f64>,
+    used_filtered: f64,
+    saturated_s: f64,
 }
 
 impl Estimator {
@@ -83,6 +88,8 @@ impl Estimator {
             beta: 0.0,
             mu: mu_max,
             last_time_s: None,
+            used_filtered: 0.0,
+            saturated_s: 0.0,
         }
     }
 
@@ -91,6 +98,8 @@ impl Estimator {
         self.beta = 0.0;
         self.mu = self.mu_max;
         self.last_time_s = None;
+        self.used_filtered = 0.0;
+        self.saturated_s = 0.0;
     }
 
     /// Update with one reading.
@@ -105,12 +114,22 @@ impl Estimator {
 
         // Friction first: the sideslip blend uses it.
         let used = s.ax_mps2.hypot(s.ay_mps2) / GRAVITY_MPS2;
+        // The used friction through a 50 ms filter, and its rate of change.
+        let previous = self.used_filtered;
+        if dt > 0.0 {
+            self.used_filtered += (dt / (0.05 + dt)) * (used - self.used_filtered);
+        } else {
+            self.used_filtered = used;
+        }
+        let rising = dt > 0.0 && (self.used_filtered - previous) / dt > 1.0;
         if self.estimate_mu {
             let asked = vx * car.single_track.steady_state_yaw_rate_radps(vx, delta);
-            let saturated = vx > MIN_SPEED_MPS
-                && asked.abs() > 1.2 * s.ay_mps2.abs() + 0.5
-                && asked.signum() == s.ay_mps2.signum();
-            if saturated {
+            let short = vx > MIN_SPEED_MPS
+                && asked.abs() > 1.5 * s.ay_mps2.abs() + 1.0
+                && asked.signum() == s.ay_mps2.signum()
+                && !rising;
+            self.saturated_s = if short { self.saturated_s + dt } else { 0.0 };
+            if self.saturated_s >= 0.3 {
                 self.mu = used;
             } else {
                 self.mu += MU_RECOVERY_PER_S * dt;

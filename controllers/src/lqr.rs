@@ -15,10 +15,10 @@
 //! current speed is interpolated linearly between grid speeds (held beyond the grid).
 //!
 //! The law acts on the error from the reference state: `r_ref` (the shared yaw-rate
-//! reference) and `beta_ref`, the single-track model's steady-state sideslip for the same
-//! steering scaled like `r_ref` and bounded by `atan(0.02 mu g)`, so that a car in its linear
-//! range, which has exactly these, gets no moment. Each error passes a deadband
-//! (`deadband_radps`, `sideslip_deadband_rad`); then `M_z = -K [beta - beta_ref, r - r_ref]`,
+//! reference) and `beta_ref`, the reference model's sideslip
+//! ([`crate::core::Core::sideslip_reference_rad`]) bounded by `atan(0.02 mu g)`, so that a car
+//! in its linear range, which has about these, gets no moment. Each error passes a deadband (the
+//! shared yaw-rate deadband of [`crate::core::Reference`], `sideslip_deadband_rad`); then `M_z = -K [beta - beta_ref, r - r_ref]`,
 //! bounded by `max_yaw_moment_nm` and allocated as the PID's is. Sideslip: the shared
 //! estimator's; friction: configured `mu`, lowered by the estimator when `estimate_mu`.
 
@@ -32,7 +32,7 @@ use crate::config::{ParamSpec, Params};
 use crate::core::Core;
 
 /// The LQR's own parameters (after [`crate::core::COMMON_PARAMS`]).
-pub const PARAMS: [ParamSpec; 6] = [
+pub const PARAMS: [ParamSpec; 5] = [
     ParamSpec::number(
         "q_yaw_rate",
         "1/(rad/s)^2",
@@ -56,14 +56,6 @@ pub const PARAMS: [ParamSpec; 6] = [
         1e-9,
         1e9,
         "weight on the yaw moment",
-    ),
-    ParamSpec::number(
-        "deadband_radps",
-        "rad/s",
-        0.03,
-        0.0,
-        1.0,
-        "yaw-rate error the controller ignores",
     ),
     ParamSpec::number(
         "sideslip_deadband_rad",
@@ -135,7 +127,6 @@ pub struct Lqr {
     core: Core,
     speeds_mps: Vec<f64>,
     gains: Vec<RowVector2<f64>>,
-    deadband_radps: f64,
     sideslip_deadband_rad: f64,
     max_yaw_moment_nm: f64,
 }
@@ -158,7 +149,6 @@ impl Lqr {
             core,
             speeds_mps: speeds,
             gains,
-            deadband_radps: p.number("deadband_radps"),
             sideslip_deadband_rad: p.number("sideslip_deadband_rad"),
             max_yaw_moment_nm: p.number("max_yaw_moment_nm"),
         })
@@ -197,19 +187,10 @@ impl Controller for Lqr {
         if !self.core.active_speed(&e) {
             return ActuatorCommand::default();
         }
-        let st = &self.core.car.single_track;
-        let r_ss = st.steady_state_yaw_rate_radps(e.vx_mps, e.road_wheel_angle_rad);
-        let beta_ss = st.steady_state_sideslip_rad(e.vx_mps, e.road_wheel_angle_rad);
-        let scale = if r_ss.abs() > 1e-9 {
-            (r.yaw_rate_radps / r_ss).clamp(0.0, 1.0)
-        } else {
-            1.0
-        };
-        let bound = r.sideslip_bound_rad;
-        let beta_ref = (beta_ss * scale).clamp(-bound, bound);
+        let beta_ref = self.core.sideslip_reference_rad(&e, &r);
         let error = Vector2::new(
             shrink(e.sideslip_rad - beta_ref, self.sideslip_deadband_rad),
-            shrink(s.yaw_rate_radps - r.yaw_rate_radps, self.deadband_radps),
+            shrink(s.yaw_rate_radps - r.yaw_rate_radps, r.deadband_radps),
         );
         let mz = (-(self.gain(e.vx_mps) * error)[0] * 1000.0)
             .clamp(-self.max_yaw_moment_nm, self.max_yaw_moment_nm);

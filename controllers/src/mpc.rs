@@ -34,10 +34,13 @@
 //! ```text
 //! sum_k [q_yaw_rate (r_k - r_ref)^2 + q_sideslip (beta_k - beta_ref)^2 + r_force |u_k|^2]
 //!     + r_rate sum_j |v_j - v_{j-1}|^2 + slack_linear s + slack_quadratic s^2
+//!     + brake_cost sum_k sum_(brake-only wheels) |u_k,i|
 //! ```
 //!
 //! (`u_k` the input of the block of step k, `v_{-1}` the force changes applied at the last
-//! step; `r_ref`, `beta_ref` as the LQR's) subject to the dynamics (equalities), hard limits
+//! step; `r_ref`, `beta_ref` the shared reference over the horizon,
+//! [`crate::core::Core::reference_trajectory`], the yaw-rate target moved toward the
+//! measured yaw rate by the deadband) subject to the dynamics (equalities), hard limits
 //! on each input (the actuator and `mu Fz` friction limits of
 //! [`crate::allocation::Allocator::force_bounds`]) and the soft sideslip bound `|beta_k| <=
 //! atan(0.02 mu g) + s` at every step, `s >= 0`.
@@ -77,11 +80,11 @@ pub const PARAMS: [ParamSpec; 12] = [
     ParamSpec::integer("input_blocks", 4, 1, 200, "free input moves over the horizon (move blocking: step 0 alone, the rest in equal blocks)"),
     ParamSpec::number("q_yaw_rate", "1/(rad/s)^2", 400.0, 0.0, 1e9, "weight on the yaw-rate error"),
     ParamSpec::number("q_sideslip", "1/rad^2", 100.0, 0.0, 1e9, "weight on the sideslip error"),
-    ParamSpec::number("r_force", "1/kN^2", 0.02, 1e-9, 1e9, "weight on each wheel's force change"),
-    ParamSpec::number("r_rate", "1/kN^2", 0.05, 0.0, 1e9, "weight on each force change's change per step"),
+    ParamSpec::number("r_force", "1/kN^2", 0.2, 1e-9, 1e9, "weight on each wheel's force change"),
+    ParamSpec::number("r_rate", "1/kN^2", 0.2, 0.0, 1e9, "weight on each force change's change per step"),
     ParamSpec::number("slack_linear", "1/rad", 1000.0, 0.0, 1e9, "linear weight on the sideslip-bound slack"),
     ParamSpec::number("slack_quadratic", "1/rad^2", 1e5, 1e-6, 1e12, "quadratic weight on the sideslip-bound slack"),
-    ParamSpec::number("deadband_radps", "rad/s", 0.03, 0.0, 1.0, "below this yaw-rate error and inside the sideslip deadband the MPC is not asked (no command)"),
+    ParamSpec::number("brake_cost", "1/kN", 2.0, 0.0, 1e6, "linear cost of friction braking per kN and step (motor torque is free of it), so the brakes are used only where they pay off"),
     ParamSpec::integer("max_iter", 50, 5, 1000, "solver iteration budget per step"),
     ParamSpec::choice("steering", "held", &["held", "extrapolated"], "the driver's steering over the horizon"),
     ParamSpec::choice("fallback", "pid", &["pid", "none"], "command when the QP is not solved"),
@@ -297,7 +300,7 @@ pub struct Mpc {
     q_sideslip: f64,
     r_rate: f64,
     slack_linear: f64,
-    deadband_radps: f64,
+    brake_cost: f64,
     extrapolate: bool,
     solver: DefaultSolver<f64>,
     a: CscMatrix<f64>,
@@ -306,6 +309,7 @@ pub struct Mpc {
     slots: Slots,
     last_u_kn: [f64; NU],
     last_delta: Option<(f64, f64)>,
+    reference: Vec<(f64, f64)>,
     tally: SolveTally,
 }
 
@@ -451,7 +455,7 @@ impl Mpc {
             q_sideslip: w.q_sideslip,
             r_rate: w.r_rate,
             slack_linear: p.number("slack_linear"),
-            deadband_radps: p.number("deadband_radps"),
+            brake_cost: p.number("brake_cost"),
             extrapolate: p.word("steering") == "extrapolated",
             solver,
             a,
@@ -460,6 +464,7 @@ impl Mpc {
             slots,
             last_u_kn: [0.0; NU],
             last_delta: None,
+            reference: Vec::with_capacity(n),
             tally: SolveTally {
                 iterations: Vec::with_capacity(steps),
                 times_s: Vec::with_capacity(steps),
@@ -480,7 +485,6 @@ impl Mpc {
         driver: &DriverRequest,
         e: &Estimate,
         r: &Reference,
-        beta_ref: f64,
     ) -> Result<[(f64, f64); NU], String> {
         let n = self.layout.n;
         let dt = self.core.dt_s;
@@ -507,7 +511,6 @@ impl Mpc {
         // b: dynamics, bounds, sideslip.
         let x0 = Vector2::new(e.sideslip_rad, s.yaw_rate_radps);
         let ax0 = model.ad * x0;
-        let st = &self.core.car.single_track;
         for k in 0..n {
             let d = rate * dt * k as f64;
             let c = model.cd + model.bd_delta * d;
@@ -527,25 +530,38 @@ impl Mpc {
         }
         self.b[l.row_sideslip()..l.rows() - 1].fill(r.sideslip_bound_rad);
         // q: tracking targets, the last applied input for the rate term, the slack.
+        let car = &self.core.car;
         for j in 0..l.blocks() {
             for i in 0..NU {
-                self.q[l.col_u(j, i)] = if j == 0 {
+                let rate = if j == 0 {
                     -2.0 * self.r_rate * self.last_u_kn[i]
                 } else {
                     0.0
                 };
+                // A wheel that can only brake (no motor in use, no driver's brake to
+                // release): u <= 0 there, and -brake_cost * u is the braking's cost.
+                let brake_only = (car.actuators[i].motor_max_nm.is_none()
+                    || self.core.allocator.actuators == crate::allocation::Actuators::Brakes)
+                    && driver.brake_torque_nm[i] <= 0.0;
+                let brake = if brake_only {
+                    -self.brake_cost * l.block_len(j) as f64
+                } else {
+                    0.0
+                };
+                self.q[l.col_u(j, i)] = rate + brake;
             }
         }
-        for k in 1..=n {
-            let d = delta0 + rate * dt * k as f64;
-            let r_ref = if self.extrapolate {
-                st.yaw_rate_reference_radps(e.vx_mps, d, e.mu)
-            } else {
-                r.yaw_rate_radps
-            };
+        let mut trajectory = std::mem::take(&mut self.reference);
+        self.core.reference_trajectory(e, rate, n, &mut trajectory);
+        for (k, (beta_ref, r_ref)) in (1..=n).zip(trajectory.iter().copied()) {
+            // The deadband: the target is the reference moved toward the measured yaw rate
+            // by the deadband (as the PID and LQR see their errors).
+            let gap = r_ref - s.yaw_rate_radps;
+            let target = s.yaw_rate_radps + gap.signum() * (gap.abs() - r.deadband_radps).max(0.0);
             self.q[l.col_x(k, 0)] = -2.0 * self.q_sideslip * beta_ref;
-            self.q[l.col_x(k, 1)] = -2.0 * self.q_yaw_rate * r_ref;
+            self.q[l.col_x(k, 1)] = -2.0 * self.q_yaw_rate * target;
         }
+        self.reference = trajectory;
         self.q[l.col_s()] = self.slack_linear;
         self.solver
             .update_A(&self.a)
@@ -621,32 +637,19 @@ impl Controller for Mpc {
             self.last_delta = None;
             return ActuatorCommand::default();
         }
-        let st = &self.core.car.single_track;
-        let r_ss = st.steady_state_yaw_rate_radps(e.vx_mps, e.road_wheel_angle_rad);
-        let beta_ss = st.steady_state_sideslip_rad(e.vx_mps, e.road_wheel_angle_rad);
-        let scale = if r_ss.abs() > 1e-9 {
-            (r.yaw_rate_radps / r_ss).clamp(0.0, 1.0)
-        } else {
-            1.0
-        };
         let bound = r.sideslip_bound_rad;
-        let beta_ref = (beta_ss * scale).clamp(-bound, bound);
+        let beta_ref = self.core.sideslip_reference_rad(&e, &r);
         // The fallback PID runs every step, so its state is current when it is needed.
         let pid_mz = self.fallback_pid.as_mut().map(|pid| pid.moment(s, &e, &r));
-        // Inside the deadband, with nothing applied, there is nothing to solve for.
-        let quiet = (r.yaw_rate_radps - s.yaw_rate_radps).abs() <= self.deadband_radps
-            && (e.sideslip_rad - beta_ref).abs() <= 0.5 * bound
-            && self.last_u_kn.iter().all(|u| *u == 0.0);
+        // Inside the deadband there is nothing to solve for.
+        let quiet = (r.yaw_rate_radps - s.yaw_rate_radps).abs() <= r.deadband_radps
+            && (e.sideslip_rad - beta_ref).abs() <= 0.5 * bound;
         if quiet {
             self.tally.idle += 1;
-            let a = self
-                .core
-                .allocator
-                .apply_forces([0.0; NU], driver, &e, s, self.core.dt_s);
-            self.core.record(0.0, &a);
-            return a.command;
+            self.last_u_kn = [0.0; NU];
+            return self.core.finish(0.0, [0.0; NU], s, driver, &e, &r).command;
         }
-        let bounds = match self.update_problem(s, driver, &e, &r, beta_ref) {
+        let bounds = match self.update_problem(s, driver, &e, &r) {
             Ok(b) => b,
             Err(_) => return self.fallback(pid_mz, s, driver, &e, &r),
         };
@@ -681,11 +684,7 @@ impl Controller for Mpc {
         let df: [f64; NU] = std::array::from_fn(|i| u[i].clamp(bounds[i].0, bounds[i].1) * 1000.0);
         let arms = self.core.car.yaw_arms_m(e.road_wheel_angle_rad);
         let requested: f64 = (0..NU).map(|i| arms[i] * df[i]).sum();
-        let a = self
-            .core
-            .allocator
-            .apply_forces(df, driver, &e, s, self.core.dt_s);
-        self.core.record(requested, &a);
+        let a = self.core.finish(requested, df, s, driver, &e, &r);
         self.last_u_kn = a.force_change_n.map(|f| f / 1000.0);
         a.command
     }

@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! e      = r_ref - r                                  (yaw-rate error, rad/s)
-//! e_db   = sign(e) max(|e| - deadband, 0)             (deadband, continuous)
+//! e_db   = sign(e) max(|e| - deadband, 0)             (the shared deadband, continuous)
 //! g(v)   = speed schedule: gain_at_low_speed at v <= low_speed_mps, 1 at v >= high_speed_mps,
 //!          linear between
 //! M_yaw  = g(v) (kp e_db + ki integral(e_db) + kd d(e_db)/dt)
@@ -31,7 +31,7 @@ use crate::core::{Core, Reference};
 use crate::estimator::Estimate;
 
 /// The PID's own parameters (after [`crate::core::COMMON_PARAMS`]).
-pub const PARAMS: [ParamSpec; 11] = [
+pub const PARAMS: [ParamSpec; 10] = [
     ParamSpec::number(
         "kp",
         "N*m/(rad/s)",
@@ -49,14 +49,6 @@ pub const PARAMS: [ParamSpec; 11] = [
         "integral gain (yaw-rate error integrated over time)",
     ),
     ParamSpec::number("kd", "N*m/(rad/s^2)", 300.0, 0.0, 1e5, "derivative gain"),
-    ParamSpec::number(
-        "deadband_radps",
-        "rad/s",
-        0.03,
-        0.0,
-        1.0,
-        "yaw-rate error the controller ignores",
-    ),
     ParamSpec::number(
         "sideslip_gain",
         "N*m/rad",
@@ -137,8 +129,6 @@ pub struct PidGains {
     pub ki: f64,
     /// N*m/(rad/s^2).
     pub kd: f64,
-    /// rad/s.
-    pub deadband_radps: f64,
     /// N*m/rad.
     pub sideslip_gain: f64,
     /// Share of the bound, dimensionless.
@@ -162,7 +152,6 @@ impl PidGains {
             kp: p.number("kp"),
             ki: p.number("ki"),
             kd: p.number("kd"),
-            deadband_radps: p.number("deadband_radps"),
             sideslip_gain: p.number("sideslip_gain"),
             sideslip_threshold: p.number("sideslip_threshold"),
             low_speed_mps: p.number("low_speed_mps"),
@@ -213,7 +202,7 @@ impl Pid {
         let g = &self.gains;
         let dt = self.core.dt_s;
         let error = r.yaw_rate_radps - s.yaw_rate_radps;
-        let e_db = error.signum() * (error.abs() - g.deadband_radps).max(0.0);
+        let e_db = error.signum() * (error.abs() - r.deadband_radps).max(0.0);
         let k = g.schedule(e.vx_mps);
         if e_db == 0.0 {
             self.integral *= (-dt / 0.5).exp();

@@ -276,7 +276,7 @@ const VEHICLE_SIGNALS: [Signal; 11] = [
 
 /// What the controller reported (`yawlab_sim::CONTROLLER_CHANNELS`); its per-wheel torque
 /// changes are among the wheel signals. All zero for the passive car.
-const CONTROLLER_SIGNALS: [Signal; 6] = [
+const CONTROLLER_SIGNALS: [Signal; 7] = [
     Signal {
         path: "signals/yaw_moment/requested_nm",
         channel: "yaw_moment_request_nm",
@@ -294,6 +294,12 @@ const CONTROLLER_SIGNALS: [Signal; 6] = [
         channel: "controller_mu_estimate",
         scale: 1.0,
         label: "controller's friction estimate",
+    },
+    Signal {
+        path: "signals/controller/deceleration_request_mps2",
+        channel: "deceleration_request_mps2",
+        scale: 1.0,
+        label: "understeer deceleration asked",
     },
     Signal {
         path: "signals/controller/solver_status",
@@ -511,6 +517,11 @@ const CONTROLLER_ENTITIES: [(&str, &str); CONTROLLER_SIGNALS.len()] = [
     (
         "signals/controller/mu_estimate",
         "Scalars: road friction the controller assumed, - (controller_mu_estimate)",
+    ),
+    (
+        "signals/controller/deceleration_request_mps2",
+        "Scalars: deceleration the controller's understeer intervention asked for, m/s^2 \
+         (deceleration_request_mps2)",
     ),
     (
         "signals/controller/solver_status",

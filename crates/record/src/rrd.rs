@@ -243,6 +243,10 @@ fn blueprint() -> Blueprint {
         per_wheel("drive-torque change commanded, N·m", "drive_delta_nm"),
         per_wheel("brake-torque change commanded, N·m", "brake_delta_nm"),
         plot("friction estimate mu", "signals/controller/mu_estimate"),
+        plot(
+            "understeer deceleration asked, m/s²",
+            "signals/controller/deceleration_request_mps2",
+        ),
     ])
     .with_name("controller");
     let solver = Vertical::new([

@@ -64,6 +64,8 @@ pub struct ControllerTelemetry {
     pub mu_estimate: f64,
     /// Yaw moment the control law asked for, N*m (positive turns left).
     pub yaw_moment_request_nm: f64,
+    /// Deceleration it asked for beyond the driver's (understeer intervention), m/s^2.
+    pub deceleration_request_mps2: f64,
     /// Yaw moment of the per-wheel commands it applied (about the CG, from the commanded
     /// longitudinal force changes), N*m.
     pub yaw_moment_applied_nm: f64,

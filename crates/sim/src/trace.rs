@@ -32,12 +32,13 @@ pub const VEHICLE_CHANNELS: [&str; 18] = [
 
 /// What the controller reported at its last call ([`ControllerTelemetry`], held between
 /// calls), in column order.
-pub const CONTROLLER_CHANNELS: [&str; 8] = [
+pub const CONTROLLER_CHANNELS: [&str; 9] = [
     "controller_yaw_rate_reference_radps",
     "controller_sideslip_estimate_rad",
     "controller_mu_estimate",
     "yaw_moment_request_nm",
     "yaw_moment_applied_nm",
+    "deceleration_request_mps2",
     "solver_status",
     "solver_iterations",
     "solver_time_s",
@@ -175,6 +176,7 @@ impl Trace {
             t.mu_estimate,
             t.yaw_moment_request_nm,
             t.yaw_moment_applied_nm,
+            t.deceleration_request_mps2,
             t.solver_status,
             t.solver_iterations,
             t.solver_time_s,

@@ -4,7 +4,7 @@
 //!   [`Vehicle::step`] advances a [`VehicleState`] by a fixed step (RK4) with a
 //!   [`VehicleInput`] on a [`Road`], allocating nothing; [`Vehicle::step_batch`] steps many.
 //! - [`VehicleParams`]: the parameters, read from TOML ([`load_vehicle`], presets
-//!   `seed_car` and `sedan`), validated with errors naming the key.
+//!   `seed_car`, `sedan` and `ev_awd`), validated with errors naming the key.
 //! - [`bicycle::SingleTrack`]: the linear single-track model derived from the same
 //!   parameters, for references and prediction (steady-state yaw rate, understeer gradient,
 //!   continuous and discrete state-space matrices).

@@ -1,8 +1,8 @@
 //! Vehicle parameter files (TOML) and the shipped presets.
 //!
-//! A vehicle is named either by a preset (`seed_car`, `sedan`) or by the path of a `.toml`
-//! file in the schema of [`VehicleParams`]. The tire files it names in `tires.front` /
-//! `tires.rear` are looked for, in this order:
+//! A vehicle is named either by a preset (`seed_car`, `sedan`, `ev_awd`) or by the path of a
+//! `.toml` file in the schema of [`VehicleParams`]. The tire files it names in `tires.front`
+//! / `tires.rear` are looked for, in this order:
 //!
 //! 1. relative to the folder of the TOML file (or as given, when absolute);
 //! 2. among the shipped property files of `data/tir/` (by bare file name, e.g.
@@ -25,10 +25,11 @@ use crate::{Vehicle, VehicleError};
 const PRESETS: &[(&str, &str)] = &[
     ("seed_car", include_str!("../presets/seed_car.toml")),
     ("sedan", include_str!("../presets/sedan.toml")),
+    ("ev_awd", include_str!("../presets/ev_awd.toml")),
 ];
 
 /// The preset names, in the order of [`PRESETS`] (a unit test keeps the two in step).
-const PRESET_NAMES: &[&str] = &["seed_car", "sedan"];
+const PRESET_NAMES: &[&str] = &["seed_car", "sedan", "ev_awd"];
 
 /// Embeds the shipped tire files of `data/tir/` by file name.
 macro_rules! shipped_tires {
@@ -54,7 +55,7 @@ const SHIPPED_TIRES: &[(&str, &str)] = shipped_tires![
     "seed_car_pac89.tir",
 ];
 
-/// Names of the shipped vehicle presets (`seed_car`, `sedan`), usable with
+/// Names of the shipped vehicle presets (`seed_car`, `sedan`, `ev_awd`), usable with
 /// [`load_vehicle`].
 pub fn preset_names() -> &'static [&'static str] {
     PRESET_NAMES

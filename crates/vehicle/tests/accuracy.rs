@@ -9,7 +9,8 @@
 //! (about what holds the speed against drag and rolling resistance).
 //!
 //! Tolerance: the 1 cm over the 10 s (about 220 m of path, a lateral offset of about
-//! 4 m). Measured: the largest distance between the two paths is ~1e-10 m for both presets;
+//! 4 m). Measured: the largest distance between the two paths is 1e-6-4e-6 m for the
+//! presets (seed car 9.7e-7 m, sedan 4.0e-6 m, ev_awd 2.8e-6 m);
 //! the smooth maneuver (no lock, no clamp, no low-speed switch) keeps RK4 in its asymptotic
 //! range, where the error of the 1 ms run is far below the tolerance.
 
@@ -72,7 +73,7 @@ fn run(vehicle: &Vehicle, dt: f64) -> (Vec<VehicleState>, f64) {
 
 #[test]
 fn the_1_ms_path_is_within_1_cm_of_the_0_1_ms_path() {
-    for name in ["seed_car", "sedan"] {
+    for name in ["seed_car", "sedan", "ev_awd"] {
         let vehicle = load_vehicle(name).unwrap();
         let (coarse, peak_ay) = run(&vehicle, DEFAULT_STEP_S);
         let (fine, _) = run(&vehicle, DEFAULT_STEP_S / 10.0);

@@ -114,7 +114,7 @@ fn understeer_gradient_formula() {
 }
 
 #[test]
-fn both_presets_understeer() {
+fn every_preset_understeers() {
     for name in preset_names() {
         let st = preset(name);
         let u = st.understeer_gradient_rad_per_mps2();

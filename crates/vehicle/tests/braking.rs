@@ -10,7 +10,8 @@
 //!   resistance F_rr, drag D; the wheels spinning down at a_x / R_e add their inertia).
 //!   Within 1 % (measured |error| <= 0.13 %), averaged over 0.6-1.2 s (after the 50 ms brake
 //!   lag, over the pitch transient). At 90 % of the limit (mu = 0.3) the car brakes at
-//!   0.85-0.95 of the tires' peak `mu g` (measured 0.920 seed car, 0.933 sedan) and no wheel
+//!   0.85-0.95 of the tires' peak `mu g` (measured 0.920 seed car, 0.932 sedan, 0.920
+//!   ev_awd) and no wheel
 //!   locks. At mu = 1 the test stays at 50 %: from 80 % on, the pitch overshoots the steady
 //!   load transfer (the brakes build up in 50 ms, the pitch mode is ~1.3 Hz) and the
 //!   unloaded rear wheels run past their peak slip for a moment, and the seed car's front
@@ -23,22 +24,24 @@
 //! - Stopped: from rest with the brakes on, nothing moves (exactly). At standstill each tire
 //!   is a carcass spring `C_kappa / sigma_kappa`: braked to a stop on a flat road the car
 //!   rocks back by the springs' deflection under the braking force (seed car 6.3 mm for
-//!   6.2 mm, sedan 17.3 mm for 16.3 mm; within 25 %) and then moves less than 0.1 mm in 2 s
-//!   (measured 3e-11 m and 7e-9 m). On a 10 % grade with brakes that hold, it settles
-//!   downhill by the deflection under `m g sin(grade)` (0.86 / 2.87 mm for 0.85 / 2.85 mm;
-//!   within 10 %) and stays (< 0.1 mm in 4 s). (Found by this test: the car crept downhill
+//!   6.2 mm, sedan 15.8 mm for 16.4 mm, ev_awd 19.0 mm for 18.9 mm; within 25 %) and then
+//!   moves less than 0.1 mm in 2 s (measured 1e-9 m, 7e-9 m and 7e-9 m). On a 10 % grade
+//!   with brakes that hold, it settles downhill by the deflection under `m g sin(grade)`
+//!   (0.86 / 2.86 / 3.38 mm for 0.85 / 2.85 / 3.34 mm; within 10 %) and stays (< 0.1 mm in
+//!   4 s). (Found by this test: the car crept downhill
 //!   at 5 mm/s, the tire being a damper without static stiffness below VXLOW; fixed.)
 //! - Coast-down: `a_x = -(c_rr m g + 0.5 rho CdA v^2) / m` (c_rr: the seed PAC89 file's
 //!   ROLLING_RESISTANCE 0.010; the sedan's PAC2002 file has none, so the preset's
-//!   `rolling_resistance_fallback` 0.012) within 5 % (measured -0.6 ... -2.1 %); refined
-//!   with the rolling-resistance moment (`c Fz R0` for PAC89, `c Fz R_e` for the fallback)
-//!   acting through R_e and the wheels' spin inertia as extra mass (both 2-3 %), within 1 %
-//!   (measured |error| <= 0.01 %).
+//!   `rolling_resistance_fallback` 0.012, as ev_awd's) within 5 % (measured -2.3 ... -3.6 %,
+//!   the most on ev_awd with its heavier spinning parts); refined with the
+//!   rolling-resistance moment (`c Fz R0` for PAC89, `c Fz R_e` for the fallback) acting
+//!   through R_e and the wheels' spin inertia as extra mass (both 2-3 %), within 1 %
+//!   (measured |error| <= 0.03 %).
 
 use yawlab_tire::{SlipMode, TireInput, TireModel};
 use yawlab_vehicle::{load_vehicle, Road, Vehicle, VehicleInput, VehicleOutputs, GRAVITY_MPS2};
 
-const PRESETS: [&str; 2] = ["seed_car", "sedan"];
+const PRESETS: [&str; 3] = ["seed_car", "sedan", "ev_awd"];
 const DT_S: f64 = 1e-3;
 
 fn lever_radius(vehicle: &Vehicle, i: usize, fz: f64) -> f64 {
@@ -375,7 +378,7 @@ fn a_braked_car_stays_stopped_on_a_grade() {
         let vehicle = load_vehicle(name).unwrap();
         let mut road = Road::uniform(1.0);
         road.grade_rad = 0.1;
-        // m g sin(0.1) R_e / 4 is about 80-130 N*m per wheel: 500 N*m hold it four times over.
+        // m g sin(0.1) R_e / 4 is about 80-160 N*m per wheel: 500 N*m hold it three times over.
         let input = VehicleInput {
             brake_torque_nm: [500.0; 4],
             ..VehicleInput::default()

@@ -37,7 +37,7 @@ fn total_energy(vehicle: &Vehicle, s: &VehicleState) -> f64 {
 }
 
 /// The preset without drag and rolling resistance (the seed car's PAC89 file re-read with
-/// ROLLING_RESISTANCE = 0; the fallback coefficient set to 0 for both).
+/// ROLLING_RESISTANCE = 0; the fallback coefficient set to 0 for all).
 fn without_drag_and_rolling_resistance(name: &str) -> Vehicle {
     let (mut p, mut front, mut rear) = load_vehicle_parts(name).unwrap();
     p.aero.drag_area_m2 = 0.0;
@@ -96,7 +96,7 @@ fn coast_with_steering_step(vehicle: &Vehicle, steering_wheel_rad: f64) -> (f64,
 
 #[test]
 fn at_rest_with_no_inputs_nothing_moves() {
-    for name in ["seed_car", "sedan"] {
+    for name in ["seed_car", "sedan", "ev_awd"] {
         let vehicle = load_vehicle(name).unwrap();
         let road = Road::uniform(1.0);
         let start = vehicle.initial_state(0.0, 12.0, -3.0, 1.0);
@@ -119,7 +119,7 @@ fn at_rest_with_no_inputs_nothing_moves() {
 
 #[test]
 fn coasting_energy_never_rises() {
-    for name in ["seed_car", "sedan"] {
+    for name in ["seed_car", "sedan", "ev_awd"] {
         let shipped = load_vehicle(name).unwrap();
         let lossless = without_drag_and_rolling_resistance(name);
         // 0.5 rad: a_y about 4 m/s^2; 2 rad: the tires saturate (a_y 8-10 m/s^2).

@@ -3,12 +3,15 @@
 //! mirror image of the run: at every step the mirrored run's state equals the original run's
 //! `state.mirrored()`.
 //!
-//! Maneuver (3 s at 1 ms, both presets, from 20 m/s on a split-mu road, mu 1.0 left of
+//! Maneuver (3 s at 1 ms, every preset, from 20 m/s on a split-mu road, mu 1.0 left of
 //! y = 0 and 0.3 right of it, the car straddling the line): a steering sine of 0.8 rad at
-//! the steering wheel for 2 s, braking of the left wheels only from 0.5 s (600 / 300 N*m),
-//! unequal drive torques. It leaves the linear range on purpose: the left wheels lock, the car
-//! crosses the split line, spins (yaw 2.2 rad seed car, 2.3 rad sedan at 3 s) and about
-//! comes to a stop.
+//! the steering wheel for 2 s, braking of the left wheels only from 0.5 s (600 / 300 N*m;
+//! 800 / 400 N*m on `ev_awd`), unequal drive torques. It leaves the linear range on purpose:
+//! the left wheels lock, the car crosses the split line, spins (yaw 2.2 rad seed car, 2.3 rad
+//! sedan, 2.22 rad ev_awd at 3 s) and about comes to a stop. With 600 / 300 N*m the heavier
+//! `ev_awd` (1900 kg, wheel spin inertia 2.0 kg*m^2) locks no wheel and stays near the
+//! linear range (yaw 0.41 rad, still 17 m/s at 3 s; mirrored to 8.6e-15 all the same), so it
+//! brakes a third harder.
 //!
 //! Tolerance: 1e-9 relative (absolute for components below 1). Bit-exactness does not hold
 //! and is not asked: the plant sums the four wheels' forces in the order FL, FR, RL, RR, and
@@ -21,14 +24,23 @@ use yawlab_vehicle::{load_vehicle, Road, VehicleInput, FL, FR, RL, RR, STATE_LEN
 
 const DT_S: f64 = 1e-3;
 
-fn input_at(t: f64) -> VehicleInput {
+/// Brake torques of the left wheels (front, rear), N*m: the module documentation's
+/// 600 / 300, a third more on the heavier `ev_awd`.
+fn left_brakes(name: &str) -> (f64, f64) {
+    match name {
+        "ev_awd" => (800.0, 400.0),
+        _ => (600.0, 300.0),
+    }
+}
+
+fn input_at(t: f64, (front_nm, rear_nm): (f64, f64)) -> VehicleInput {
     let mut u = VehicleInput::default();
     if t < 2.0 {
         u.steering_wheel_angle_rad = 0.8 * (std::f64::consts::PI * t).sin();
     }
     if t > 0.5 {
-        u.brake_torque_nm[FL] = 600.0;
-        u.brake_torque_nm[RL] = 300.0;
+        u.brake_torque_nm[FL] = front_nm;
+        u.brake_torque_nm[RL] = rear_nm;
     }
     u.drive_torque_nm[FL] = 50.0;
     u.drive_torque_nm[FR] = 0.0;
@@ -39,7 +51,7 @@ fn input_at(t: f64) -> VehicleInput {
 
 #[test]
 fn the_mirrored_maneuver_gives_the_mirrored_run() {
-    for name in ["seed_car", "sedan"] {
+    for name in ["seed_car", "sedan", "ev_awd"] {
         let vehicle = load_vehicle(name).unwrap();
         let road = Road::split_mu(1.0, 0.3);
         let mirror_road = road.mirrored();
@@ -52,7 +64,7 @@ fn the_mirrored_maneuver_gives_the_mirrored_run() {
         let mut saw_split = false;
         let mut saw_lock = false;
         for k in 0..3000 {
-            let u = input_at(k as f64 * DT_S);
+            let u = input_at(k as f64 * DT_S, left_brakes(name));
             vehicle.step(&mut a, &u, &road, DT_S);
             vehicle.step(&mut b, &u.mirrored(), &mirror_road, DT_S);
             let (want, got) = (a.mirrored().to_array(), b.to_array());

@@ -1,5 +1,5 @@
 //! The plant step allocates nothing: a counting global allocator sees no allocation while
-//! both presets are stepped through steering, driving, braking to a stop (brake lock and
+//! the presets are stepped through steering, driving, braking to a stop (brake lock and
 //! the low-speed slip limits), on a split-mu road with patches, and in a batch.
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -39,7 +39,7 @@ fn stepping_does_not_allocate() {
         },
         grade_rad: 0.02,
     };
-    for name in ["seed_car", "sedan"] {
+    for name in ["seed_car", "sedan", "ev_awd"] {
         let vehicle = load_vehicle(name).unwrap();
         let mut states = vec![vehicle.initial_state(15.0, 0.0, 0.0, 0.0); 3];
         let mut inputs = vec![VehicleInput::default(); 3];

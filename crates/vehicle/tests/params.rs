@@ -9,8 +9,8 @@ use yawlab_tire::tir::TirFile;
 use yawlab_tire::{Tire, TireModel};
 use yawlab_vehicle::{
     load_vehicle, load_vehicle_parts, preset_names, preset_toml, shipped_tire_names,
-    shipped_tire_text, vehicle_params_from_toml, DrivenAxles, PowertrainKind, VehicleError,
-    GRAVITY_MPS2,
+    shipped_tire_text, vehicle_params_from_toml, DrivenAxles, PowertrainKind, Road, VehicleError,
+    VehicleInput, GRAVITY_MPS2,
 };
 
 /// A fresh, empty folder under the system temp folder, removed when dropped.
@@ -106,7 +106,7 @@ fn invalid(result: Result<yawlab_vehicle::Vehicle, VehicleError>) -> (String, St
 
 #[test]
 fn preset_names_and_texts() {
-    assert_eq!(preset_names(), &["seed_car", "sedan"]);
+    assert_eq!(preset_names(), &["seed_car", "sedan", "ev_awd"]);
     for name in preset_names() {
         assert!(preset_toml(name).is_some(), "{name}");
     }
@@ -161,6 +161,105 @@ fn sedan_is_a_front_drive_pac2002_car() {
     assert_eq!(p.powertrain.kind, PowertrainKind::OpenDifferential);
     assert_eq!(p.powertrain.driven, DrivenAxles::Front);
     assert_eq!(front.describe().model, "PAC2002");
+}
+
+#[test]
+fn ev_awd_is_the_sedan_on_four_independent_motors() {
+    let (p, front, rear) = load_vehicle_parts("ev_awd").unwrap();
+    let (sedan, _, _) = load_vehicle_parts("sedan").unwrap();
+    // The sedan's body, suspension geometry, tires and steering.
+    let g = &p.geometry;
+    assert_eq!(g.wheelbase_m, sedan.geometry.wheelbase_m);
+    assert_eq!(g.track_front_m, sedan.geometry.track_front_m);
+    assert_eq!(g.track_rear_m, sedan.geometry.track_rear_m);
+    assert_eq!(g.body_width_m, sedan.geometry.body_width_m);
+    assert_eq!(g.body_length_m, sedan.geometry.body_length_m);
+    assert_eq!(p.tires, sedan.tires);
+    assert_eq!(p.steering, sedan.steering);
+    assert_eq!(p.aero.drag_area_m2, sedan.aero.drag_area_m2);
+    let s = &p.suspension;
+    assert_eq!(
+        s.roll_stiffness_front_share,
+        sedan.suspension.roll_stiffness_front_share
+    );
+    assert_eq!(
+        s.roll_centre_height_front_m,
+        sedan.suspension.roll_centre_height_front_m
+    );
+    assert_eq!(
+        s.roll_centre_height_rear_m,
+        sedan.suspension.roll_centre_height_rear_m
+    );
+    assert_eq!(front.describe().model, "PAC2002");
+    assert_eq!(rear.describe().model, "PAC2002");
+    // The battery: a mid-size EV's mass, a lower CG, less front-heavy than the
+    // front-drive sedan (61 %) but not 50/50: 50-56 % front, as AWD EVs on converted
+    // front-engine platforms.
+    assert!((1800.0..=2000.0).contains(&p.mass.mass_kg));
+    assert!(g.cg_height_m < sedan.geometry.cg_height_m);
+    let front_share = g.cg_to_rear_axle_m / g.wheelbase_m;
+    assert!((0.50..=0.56).contains(&front_share), "{front_share}");
+    // One motor per wheel, faster than the hydraulic brakes.
+    assert_eq!(p.powertrain.kind, PowertrainKind::IndependentMotors);
+    assert_eq!(p.powertrain.driven, DrivenAxles::All);
+    assert!((500.0..=1500.0).contains(&p.powertrain.max_wheel_torque_nm));
+    assert!((0.010..=0.020).contains(&p.powertrain.time_constant_s));
+    assert!(p.powertrain.time_constant_s < p.brakes.time_constant_s);
+}
+
+#[test]
+fn ev_awd_drives_each_wheel_on_its_own_up_to_the_motor_limit() {
+    let vehicle = load_vehicle("ev_awd").unwrap();
+    let t_max = vehicle.params().powertrain.max_wheel_torque_nm;
+    let tau = vehicle.params().powertrain.time_constant_s;
+    let road = Road::uniform(1.0);
+    // Each wheel alone: only that motor builds torque. 0.2 s is 13 time constants: within
+    // exp(-13.3) = 1.6e-6 of the command.
+    for i in 0..4 {
+        let mut input = VehicleInput::default();
+        input.drive_torque_nm[i] = 300.0;
+        let mut s = vehicle.initial_state(10.0, 0.0, 0.0, 0.0);
+        for _ in 0..200 {
+            vehicle.step(&mut s, &input, &road, 1e-3);
+        }
+        for j in 0..4 {
+            let expected = if j == i { 300.0 } else { 0.0 };
+            assert!(
+                (s.drive_torque_nm[j] - expected).abs() <= 1e-5 * 300.0,
+                "command on wheel {i}: wheel {j} has {} N*m",
+                s.drive_torque_nm[j]
+            );
+        }
+    }
+    // Four different commands, beyond the limit both ways (drive and regeneration): each
+    // wheel its own, clamped to +-max_wheel_torque_nm; one time constant in, 63 % of it.
+    let commands = [2.0 * t_max, -2.0 * t_max, 0.5 * t_max, -0.25 * t_max];
+    let input = VehicleInput {
+        drive_torque_nm: commands,
+        ..VehicleInput::default()
+    };
+    let mut s = vehicle.initial_state(10.0, 0.0, 0.0, 0.0);
+    let steps = (tau / 1e-3).round() as usize;
+    for _ in 0..steps {
+        vehicle.step(&mut s, &input, &road, 1e-3);
+    }
+    let clamped = commands.map(|c: f64| c.clamp(-t_max, t_max));
+    for (j, (torque, want)) in s.drive_torque_nm.iter().zip(clamped).enumerate() {
+        let share = torque / want;
+        assert!(
+            (share - (1.0 - (-1.0f64).exp())).abs() < 0.01,
+            "wheel {j}: {share} of its command after one time constant"
+        );
+    }
+    for _ in steps..200 {
+        vehicle.step(&mut s, &input, &road, 1e-3);
+    }
+    for (j, (torque, want)) in s.drive_torque_nm.iter().zip(clamped).enumerate() {
+        assert!(
+            (torque - want).abs() <= 1e-5 * want.abs(),
+            "wheel {j}: {torque} N*m for {want} N*m"
+        );
+    }
 }
 
 #[test]
@@ -536,7 +635,7 @@ fn unknown_preset_and_missing_file() {
     match load_vehicle("no_such_car") {
         Err(VehicleError::UnknownPreset { name, known }) => {
             assert_eq!(name, "no_such_car");
-            assert_eq!(known, "seed_car, sedan");
+            assert_eq!(known, "seed_car, sedan, ev_awd");
         }
         other => panic!(
             "expected VehicleError::UnknownPreset, got {:?}",

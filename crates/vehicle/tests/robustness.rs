@@ -4,7 +4,7 @@
 //!
 //! Sweep: 400 random sequences (a xorshift64* generator with a fixed seed, so every run
 //! tests the same sequences and a failure names its sequence), 0.5 s each at the default
-//! 1 ms step, alternating the two presets. Each draws a road (uniform or split-mu, mu from
+//! 1 ms step, taking the three presets in turn. Each draws a road (uniform or split-mu, mu from
 //! 0.1 to 1.2, sometimes a grade of up to +-0.2 rad), a start (at rest, within 3 m/s of
 //! rest, or -20 to 60 m/s, so some start backwards; any heading; sometimes already yawing
 //! and sliding sideways) and inputs
@@ -235,13 +235,14 @@ fn random_input_sequences_never_produce_nan_inf_or_a_panic() {
     let vehicles = [
         load_vehicle("seed_car").unwrap(),
         load_vehicle("sedan").unwrap(),
+        load_vehicle("ev_awd").unwrap(),
     ];
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let mut failures = Vec::new();
     let (mut split_roads, mut backwards) = (0, 0);
     let (mut locked, mut spun, mut reversed) = (0, 0, 0);
     for n in 0..SEQUENCES {
-        let vehicle = &vehicles[n % 2];
+        let vehicle = &vehicles[n % vehicles.len()];
         // Each sequence from its own generator state, so a failure can be replayed alone.
         let mut seq_rng = Rng(rng.next_u64() | 1);
         let mut probe = Rng(seq_rng.0);

@@ -1,29 +1,37 @@
 //! Invariant: the seed paper's Figures 8 and 9 on its car (`seed_car`, one motor per rear
 //! wheel, no steering, from rest, 10 s at 1 ms): equal drive torques on the two rear wheels
 //! keep the car straight; unequal torques turn it toward the side with LESS torque, on the
-//! radius the torque difference's yaw moment gives.
+//! radius the torque difference's yaw moment gives. The same runs on the four-motor
+//! `ev_awd`, with the torques on all four wheels: equal torques drive straight, a left/right
+//! difference on both axles or on either one turns it toward the side with less torque.
 //!
 //! Straight: the paper's criterion is a lateral drift below a millimetre over the run. The
 //! plant is exactly symmetric (mirrored tires, sums of opposite terms), so the drift is 0.
 //!
-//! Radius, hand estimate. The extra torque dT on the right wheel pushes it with dT / R_l
-//! more than the left one (R_l = R0 - Fz / k_z, the loaded radius the plant uses as Fx's
-//! lever; both wheels accelerate alike, so their inertia cancels in the difference): a yaw
-//! moment dM = (T_R - T_L) / R_l * t_r / 2 to the left. At these low speeds (< 5 m/s,
-//! a_y ~ 0.01 m/s^2) the lateral forces nearly cancel, Fy_f = -Fy_r = -dM / L, and the
-//! axles' slip angles alpha = -Fy / C give the curvature `L / R = alpha_r - alpha_f`:
+//! Radius, hand estimate. The extra torque dT on the right wheel pushes it with dT / R_e
+//! more than the left one (R_e, the effective rolling radius at the static load, is the
+//! plant's lever of Fx, see plant.rs; both wheels accelerate alike, so their inertia cancels
+//! in the difference): a yaw moment dM = (T_R - T_L) / R_e * t / 2 to the left per driven
+//! axle. At these low speeds (< 5 m/s, a_y ~ 0.01 m/s^2) the lateral forces nearly cancel,
+//! Fy_f = -Fy_r = -dM / L, and the axles' slip angles alpha = -Fy / C give the curvature
+//! `L / R = alpha_r - alpha_f`:
 //!
 //! ```text
 //! R = L^2 C_f C_r / (dM (C_f + C_r))      (the single-track model with a yaw moment, v -> 0)
 //! ```
 //!
-//! with the axle cornering stiffnesses of [`SingleTrack::from_vehicle`]. For 50 / 150 N*m:
-//! dM = 100 / 0.331 * 0.69 = 208.7 N*m, R = 1739 m; the plant runs on 1747 m at 10 s
-//! (+0.5 %; 0 / 200 N*m: 869.6 m for 869.5 m; the heading gained from 2 to 10 s is 0.3 %
-//! short of distance / R). Tolerance 3 %: the estimate leaves out the
-//! aligning moment (trail 17 / 12 mm on L = 2.443 m: 0.2 %), the rear drive slip's small
-//! loss of cornering stiffness and the yaw-rate lag while the car accelerates (the measured
-//! radius is v / r at the end).
+//! with the axle cornering stiffnesses of [`SingleTrack::from_vehicle`]. Seed car, 50 / 150
+//! N*m: dM = 100 / 0.3374 * 0.69 = 204.5 N*m, R = 1773 m; the plant runs on 1782 m at 10 s
+//! (+0.5 %; 0 / 200 N*m: 887.1 m for 886.5 m; the heading gained from 2 to 10 s is 0.35 %
+//! short of distance / R). `ev_awd`, 50 / 150 N*m on both axles: dM = 100 / 0.3359 *
+//! 1.58 / 2 + 100 / 0.3363 * 1.57 / 2 = 468.6 N*m, R = 1232 m, run on 1247 m (+1.2 %; on the
+//! front or the rear axle only: 2485 m for 2455 m and 2502 m for 2473 m, +1.2 %; heading
+//! 0.7 % short). (With the
+//! loaded radius R_l = R0 - Fz / k_z as the lever instead, the estimates come out 2-3.5 %
+//! short of the runs.) Tolerance 3 %: the estimate leaves out the aligning moment (seed
+//! car: trail 17 / 12 mm on L = 2.443 m, 0.2 %), the drive slip's small loss of cornering
+//! stiffness and the yaw-rate lag while the car accelerates (the measured radius is v / r
+//! at the end).
 //!
 //! The kinematic estimate from the rear wheel speeds, `R = (t/2)(w_R + w_L)/(w_R - w_L)`, is
 //! not usable here: the 300 N drive-force difference makes a slip difference
@@ -32,7 +40,7 @@
 
 use yawlab_tire::TireModel;
 use yawlab_vehicle::bicycle::SingleTrack;
-use yawlab_vehicle::{load_vehicle, Road, Vehicle, VehicleInput, VehicleState, RL, RR};
+use yawlab_vehicle::{load_vehicle, Road, Vehicle, VehicleInput, VehicleState, FL, FR, RL, RR};
 
 const DT_S: f64 = 1e-3;
 const RUN_S: f64 = 10.0;
@@ -40,11 +48,18 @@ const RUN_S: f64 = 10.0;
 /// Drive from rest with the rear torques (left, right) for 10 s: the states at 2 s and at
 /// the end.
 fn drive(vehicle: &Vehicle, left_nm: f64, right_nm: f64) -> (VehicleState, VehicleState) {
+    drive_wheels(vehicle, [0.0, 0.0, left_nm, right_nm])
+}
+
+/// Drive from rest with the four wheel torques (FL, FR, RL, RR) for 10 s: the states at 2 s
+/// and at the end.
+fn drive_wheels(vehicle: &Vehicle, torques_nm: [f64; 4]) -> (VehicleState, VehicleState) {
     let road = Road::uniform(1.0);
     let mut s = vehicle.initial_state(0.0, 0.0, 0.0, 0.0);
-    let mut input = VehicleInput::default();
-    input.drive_torque_nm[RL] = left_nm;
-    input.drive_torque_nm[RR] = right_nm;
+    let input = VehicleInput {
+        drive_torque_nm: torques_nm,
+        ..VehicleInput::default()
+    };
     let mut at_2_s = s;
     for k in 1..=(RUN_S / DT_S).round() as usize {
         vehicle.step(&mut s, &input, &road, DT_S);
@@ -56,13 +71,28 @@ fn drive(vehicle: &Vehicle, left_nm: f64, right_nm: f64) -> (VehicleState, Vehic
     (at_2_s, s)
 }
 
-/// The hand estimate of the radius (module documentation), m, positive to the left.
+/// The hand estimate of the radius (module documentation), m, positive to the left, for
+/// rear torques (left, right).
 fn radius_estimate(vehicle: &Vehicle, left_nm: f64, right_nm: f64) -> f64 {
+    radius_estimate_wheels(vehicle, [0.0, 0.0, left_nm, right_nm])
+}
+
+/// The hand estimate of the radius for the four wheel torques (FL, FR, RL, RR): the yaw
+/// moment is the sum of the two axles' `(T_R - T_L) / R_l * t / 2`.
+fn radius_estimate_wheels(vehicle: &Vehicle, torques_nm: [f64; 4]) -> f64 {
     let st = SingleTrack::from_vehicle(vehicle);
     let loads = vehicle.static_loads_n();
-    let tire = vehicle.tire(RL);
-    let loaded_radius = tire.unloaded_radius_m() - loads[RL] / tire.vertical_stiffness_n_per_m();
-    let dm = (right_nm - left_nm) / loaded_radius * vehicle.params().geometry.track_rear_m / 2.0;
+    let g = &vehicle.params().geometry;
+    let dm: f64 = [(FL, FR, g.track_front_m), (RL, RR, g.track_rear_m)]
+        .into_iter()
+        .map(|(left, right, track)| {
+            // Fx's lever in the plant: the effective rolling radius (see plant.rs).
+            let lever = vehicle
+                .tire(left)
+                .effective_rolling_radius_m(loads[left], 0.0);
+            (torques_nm[right] - torques_nm[left]) / lever * track / 2.0
+        })
+        .sum();
     let (cf, cr, l) = (st.cf_n_per_rad, st.cr_n_per_rad, st.wheelbase_m());
     l * l * cf * cr / (dm * (cf + cr))
 }
@@ -110,6 +140,10 @@ fn unequal_rear_torques_curve_toward_the_side_with_less_torque() {
     // the heading grows by distance / R.
     let turned = left_turn.yaw_rad - early.yaw_rad;
     let arc = (left_turn.x_m - early.x_m) / r_est;
+    eprintln!(
+        "heading gained from 2 to 10 s {turned:.5} rad, distance / R {arc:.5} rad ({:+.2} %)",
+        100.0 * (turned / arc - 1.0)
+    );
     assert!(
         (turned / arc - 1.0).abs() < 0.03,
         "heading change {turned} rad vs {arc} rad"
@@ -135,4 +169,81 @@ fn unequal_rear_torques_curve_toward_the_side_with_less_torque() {
         (r2 / r_meas - 0.5).abs() < 0.01,
         "{r2} m is not half of {r_meas} m"
     );
+}
+
+#[test]
+fn ev_awd_equal_torques_on_the_four_wheels_drive_straight() {
+    let vehicle = load_vehicle("ev_awd").unwrap();
+    let (_, s) = drive_wheels(&vehicle, [100.0; 4]);
+    eprintln!(
+        "ev_awd 4 x 100 N*m: x {:.3} m, y {:e} m, yaw {:e} rad, v {:.3} m/s",
+        s.x_m, s.y_m, s.yaw_rad, s.vx_mps
+    );
+    assert!(
+        s.x_m > 20.0 && s.vx_mps > 4.5,
+        "it drove off: x {} m",
+        s.x_m
+    );
+    assert!(s.y_m.abs() < 1e-3, "lateral drift {} m", s.y_m);
+    assert!(
+        s.yaw_rad.abs() < 1e-6 && s.vy_mps.abs() < 1e-9,
+        "yaw {} rad",
+        s.yaw_rad
+    );
+}
+
+#[test]
+fn ev_awd_unequal_left_right_torques_curve_toward_the_side_with_less_torque() {
+    let vehicle = load_vehicle("ev_awd").unwrap();
+    let radius = |s: &VehicleState| s.vx_mps / s.yaw_rate_radps;
+
+    // More torque on the right wheels, front and rear: the car turns left.
+    let more_right = [50.0, 150.0, 50.0, 150.0];
+    let (early, left_turn) = drive_wheels(&vehicle, more_right);
+    let (r_meas, r_est) = (
+        radius(&left_turn),
+        radius_estimate_wheels(&vehicle, more_right),
+    );
+    eprintln!(
+        "ev_awd 50 / 150 N*m per axle: x {:.3} m, y {:.4} m, yaw {:.5} rad, radius {r_meas:.1} m, estimate {r_est:.1} m ({:+.2} %)",
+        left_turn.x_m, left_turn.y_m, left_turn.yaw_rad, 100.0 * (r_meas / r_est - 1.0)
+    );
+    assert!(left_turn.y_m > 0.1 && left_turn.yaw_rad > 0.0 && left_turn.yaw_rate_radps > 0.0);
+    assert!(
+        (r_meas / r_est - 1.0).abs() < 0.03,
+        "radius {r_meas:.1} m vs {r_est:.1} m"
+    );
+    let turned = left_turn.yaw_rad - early.yaw_rad;
+    let arc = (left_turn.x_m - early.x_m) / r_est;
+    eprintln!(
+        "heading gained from 2 to 10 s {turned:.5} rad, distance / R {arc:.5} rad ({:+.2} %)",
+        100.0 * (turned / arc - 1.0)
+    );
+    assert!(
+        (turned / arc - 1.0).abs() < 0.03,
+        "heading change {turned} rad vs {arc} rad"
+    );
+
+    // More torque on the left wheels: the mirror image.
+    let (_, right_turn) = drive_wheels(&vehicle, [150.0, 50.0, 150.0, 50.0]);
+    assert!(right_turn.y_m < 0.0 && right_turn.yaw_rate_radps < 0.0);
+    assert!((right_turn.y_m + left_turn.y_m).abs() < 1e-9 * left_turn.y_m.abs());
+
+    // The difference on one axle only turns it half as much as on both.
+    for (label, torques) in [
+        ("front only", [50.0, 150.0, 100.0, 100.0]),
+        ("rear only", [100.0, 100.0, 50.0, 150.0]),
+    ] {
+        let (_, one_axle) = drive_wheels(&vehicle, torques);
+        let (r1, r1_est) = (radius(&one_axle), radius_estimate_wheels(&vehicle, torques));
+        eprintln!(
+            "ev_awd {label}: radius {r1:.1} m, estimate {r1_est:.1} m ({:+.2} %)",
+            100.0 * (r1 / r1_est - 1.0)
+        );
+        assert!(one_axle.yaw_rate_radps > 0.0, "{label}: turns left");
+        assert!(
+            (r1 / r1_est - 1.0).abs() < 0.03,
+            "{label}: radius {r1:.1} m vs {r1_est:.1} m"
+        );
+    }
 }

@@ -10,44 +10,55 @@
 //!
 //! The single-track model leaves out the tires' aligning moment. The plant has it, and it is
 //! first order in a_y: the pneumatic trail `t = (dMz/dalpha) / C` (sedan 30 mm front, 20 mm
-//! rear; seed car 17 / 12 mm) moves each axle's lateral force behind the axle. In the
+//! rear; seed car 17 / 12 mm; ev_awd 33 / 27 mm) moves each axle's lateral force behind the
+//! axle. In the
 //! model's moment balance that is the lever arms `l_f' = l_f - t_f`, `l_r' = l_r + t_r`:
 //! `U' = (m / L') (l_r' / C_f - l_f' / C_r)`, `r = v delta / (L + U' v^2)`,
 //! `beta = l_r r / v - m v r l_f' / (L' C_r)` ("the model with trail" below, `dMz/dalpha` of
-//! the same tire at the same loads). The trail doubles the seed car's U (it is nearly
-//! neutral: 1.0e-4 becomes 2.0e-4 rad/(m/s^2)) and raises the sedan's by 24 %. At 20 m/s a
-//! second effect not in the model appears: the drag couple `D h_d / L` moves 34 N (seed
-//! car) / 31 N (sedan) from the front axle to the rear, which changes the axle cornering
+//! the same tire at the same loads). The trail doubles the U of the nearly neutral seed car
+//! (1.0e-4 becomes 2.0e-4 rad/(m/s^2)) and raises ev_awd's by 43 % (6.5e-4 becomes 9.3e-4)
+//! and the sedan's by 24 %. At 20 m/s a second effect not in the model appears: the drag couple
+//! `D h_d / L` moves 34 N (seed car) / 31 N (sedan) / 26 N (ev_awd) from the front axle to
+//! the rear, which changes the axle cornering
 //! stiffnesses; the model is then evaluated at the axle loads the car runs with
 //! ([`SingleTrack::with_wheel_loads`] at the mean wheel load of each axle). The 2 % of the
 //! issue holds against the bare model at 10 m/s (there `U v^2 << L`), not at 20 m/s (yaw
-//! rate -2.7 % seed car, -4.5 % sedan), where the reference is therefore the model with
-//! trail at the running loads.
+//! rate -2.7 % seed car, -4.5 % sedan, -5.1 % ev_awd), where the reference is therefore the
+//! model with trail at the running loads.
 //!
 //! Tolerances, from the measured gaps and what makes them:
-//! - 10 m/s, bare model, both presets: yaw rate and sideslip within 2 % (measured: seed car
-//!   r -0.63 %, beta +0.96 %; sedan r -1.21 %, beta +0.92 %).
-//! - 20 m/s, model with trail at the running loads, both presets: yaw rate within 2 %
-//!   (seed -0.34 %, sedan -1.40 %; at the static loads -1.17 % and -1.77 %). The sideslip
-//!   there is near its sign change (beta = 0 at 19.5 m/s for the seed car, 17.8 m/s for the
-//!   sedan), so its error is measured against the rear slip angle `alpha_r = beta - l_r r / v`
-//!   of the model: within 4 % of it (measured 2.5 % and 2.4 %). What is left is the lateral
-//!   load transfer acting through the load-dependent offsets of the tires (PAC89 a9, a12;
-//!   PAC2002 PHY2, PVY2), the static camber of the sedan and the Ackermann geometry:
+//! - 10 m/s, bare model, every preset: yaw rate and sideslip within 2 % (measured: seed car
+//!   r -0.62 %, beta +0.96 %; sedan r -1.21 %, beta +0.92 %; ev_awd r -1.42 %, beta
+//!   +1.15 %).
+//! - 20 m/s, model with trail at the running loads, every preset: yaw rate within 2 %
+//!   (seed -0.35 %, sedan -1.42 %, ev_awd -1.39 %; at the static loads -1.17 %, -1.79 % and
+//!   -1.61 %). The sideslip there is near its sign change (beta = 0 at 19.5 m/s for the seed
+//!   car, 17.8 m/s for the sedan, 16.0 m/s for ev_awd), so its error is measured against the
+//!   rear slip angle `alpha_r = beta - l_r r / v` of the model: within 4 % of it (measured
+//!   2.5 %, 2.4 % and 2.0 %). What is left is the lateral load transfer acting through the
+//!   load-dependent offsets of the tires (PAC89 a9, a12; PAC2002 PHY2, PVY2), the static
+//!   camber of the sedan and ev_awd and the Ackermann geometry:
 //! - the same vehicles without Ackermann, camber, load transfer (CG 2 cm above the ground,
 //!   roll centres on the ground, 1 kg unsprung masses) and drag are the linear model:
-//!   yaw rate within 0.5 % (measured <= 0.19 %), sideslip within 1 % of alpha_r (<= 0.77 %),
-//!   U within 10 % (seed +5.9 %, sedan +1.9 %; the seed car's U is tiny, so 0.13 % of yaw
-//!   rate is 4 % of U).
+//!   yaw rate within 0.5 % (measured <= 0.24 %), sideslip within 1 % of alpha_r (<= 0.77 %),
+//!   U within 10 % (seed +5.9 %, sedan +1.9 %, ev_awd +2.7 %; the seed car's U is tiny, so
+//!   0.13 % of yaw rate is 4 % of U).
 //! - U of the presets, from three steady states at 20 m/s (least-squares slope of
 //!   `delta - L r / v` over a_y): understeer as the model says, within 20 % of the model with
-//!   trail at the running loads (measured seed car +12.6 %, sedan +11.9 %; the rest is the
-//!   load transfer above). Against the bare model it is +179 % and +42 %: the ~10 % of the
-//!   issue does not hold, the trail and, for the nearly neutral seed car, the drag's load
-//!   shift being the gap (at the static loads with trail: +42 % and +15 %).
+//!   trail at the running loads (measured seed car +12.7 %, sedan +12.1 %, ev_awd +14.6 %;
+//!   the rest is the load transfer above). Against the bare model it is +179 %, +42 % and
+//!   +67 %: the ~10 % of the issue does not hold, the trail and, for the nearly neutral seed
+//!   car, the drag's load shift being the gap (at the static loads with trail: +42 %, +15 %
+//!   and +17 %). ev_awd has the least margin: U measured 1.087e-3 rad/(m/s^2) against
+//!   9.49e-4 with trail at the running loads, a gap of 1.39e-4, about the sedan's (1.47e-4),
+//!   on a smaller U (55 % front weight against the sedan's 61 %); without the static camber
+//!   the gap is 1.09e-4 (+11.5 %), without the camber and with a 50 % roll-stiffness split
+//!   0.84e-4 (+8.9 %), and the clean car is within 2.7 %. (At an earlier 52 % front weight,
+//!   U 5.5e-4 with trail, the same size of gap was +23.3 % and failed.)
 //! - Wheel loads: the lateral moment balance in steady cornering to 1e-6 relative, the
 //!   longitudinal one at cruise (the drag couple unloads the front axle by D h_d / L: 76.3 N
-//!   seed car, 69.7 N sedan at 30 m/s) to 1 N; both hold to the printed digits. (Found by
+//!   seed car, 69.7 N sedan, 59.6 N ev_awd at 30 m/s) to 1 N; both hold to the printed
+//!   digits. (Found by
 //!   the longitudinal test: the plant loaded the front axle by D h_d / L instead; fixed.)
 //!
 //! Runs: 7 s at 2 ms steps (identical to 1 ms to 4 digits here: the fastest mode kept, the
@@ -61,7 +72,7 @@ use yawlab_vehicle::{
     VehicleParams, VehicleState, GRAVITY_MPS2,
 };
 
-const PRESETS: [&str; 2] = ["seed_car", "sedan"];
+const PRESETS: [&str; 3] = ["seed_car", "sedan", "ev_awd"];
 const DT_S: f64 = 2e-3;
 const RUN_S: f64 = 7.0;
 
