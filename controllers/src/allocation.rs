@@ -4,8 +4,13 @@
 //! - Per-wheel limits ([`Allocator::force_bounds`]): each wheel's longitudinal force
 //!   change lies within its actuators (its own motor both ways, up to the motor's torque;
 //!   its brake up to the brake torque the driver left, and back down to none by releasing
-//!   the driver's brake) and within the friction limit `|F_driver + dF| <= mu Fz` of its
-//!   wheel, with `Fz` estimated from the measured accelerations.
+//!   the driver's brake) and within the friction limit of its wheel: `mu Fz` (with `Fz`
+//!   estimated from the measured accelerations) less what its lateral force takes, on the
+//!   friction circle, `|F_driver + dF| <= sqrt((mu Fz)^2 - Fy^2)`, where each axle's lateral
+//!   force is its share of `m a_y` (`l_r / L` on the front axle, `l_f / L` on the rear,
+//!   split between its wheels by load). At a front wheel at least 20 % of `mu Fz` is kept
+//!   available, so a saturated front axle can still be braked to slow the car; a saturated
+//!   rear axle gets nothing (braking or driving it would swing the rear out).
 //! - A yaw moment ([`Allocator::allocate_moment`]) goes first to torque vectoring where an
 //!   axle has a motor on each wheel (the same force forward on one side as back on the other,
 //!   so the driver's total drive torque is kept), and what the motors cannot give to
@@ -180,6 +185,15 @@ impl Allocator {
     pub fn force_bounds(&self, driver: &DriverRequest, e: &Estimate) -> ForceBounds {
         let car = &self.car;
         let fd = self.driver_force_n(driver);
+        let l = car.wheelbase_m();
+        let axle_fy = [
+            car.mass_kg * e.ay_mps2 * car.lr_m / l,
+            car.mass_kg * e.ay_mps2 * car.lf_m / l,
+        ];
+        let axle_fz = [
+            e.wheel_load_n[0] + e.wheel_load_n[1],
+            e.wheel_load_n[2] + e.wheel_load_n[3],
+        ];
         std::array::from_fn(|i| {
             let r = car.wheel_radius_m[i];
             let a = car.actuators[i];
@@ -193,7 +207,12 @@ impl Allocator {
                 lo -= brake_left;
                 hi += driver.brake_torque_nm[i].max(0.0) / r;
             }
-            let grip = e.mu * e.wheel_load_n[i];
+            let peak = e.mu * e.wheel_load_n[i];
+            let fy = axle_fy[i / 2] * e.wheel_load_n[i] / axle_fz[i / 2].max(1.0);
+            // A saturated front axle keeps 20 % for braking (slowing the car steadies it);
+            // a saturated rear axle keeps none (braking or driving it would swing the rear).
+            let floor = if i < 2 { 0.04 * peak * peak } else { 0.0 };
+            let grip = (peak * peak - fy * fy).max(floor).sqrt();
             lo = lo.max(-grip - fd[i]).min(0.0);
             hi = hi.min(grip - fd[i]).max(0.0);
             // A wheel the slip limiter is holding back takes no more in that direction.
@@ -381,6 +400,7 @@ mod tests {
             mu: 1.0,
             wheel_load_n: car.static_load_n,
             road_wheel_angle_rad: 0.0,
+            ay_mps2: 0.0,
         };
         let s = Sensors {
             speed_mps: 20.0,

@@ -86,6 +86,11 @@ pub const COMMON_PARAMS: [ParamSpec; 11] = [
     ),
 ];
 
+/// How long the driver's drive torque stays cut after an understeer deceleration request,
+/// s (the engine-torque reduction of an ESC is held, not switched on and off with every
+/// sample of the request).
+pub const DRIVE_CUT_HOLD_S: f64 = 0.5;
+
 /// The yaw-rate reference and the sideslip bound at one instant.
 ///
 /// The reference is the single-track model's yaw rate for the driver's road-wheel angle at
@@ -138,6 +143,8 @@ pub struct Core {
     pub reference_dynamics: bool,
     /// State of the reference model, [v_y (m/s), r (rad/s)].
     reference_state: [f64; 2],
+    /// The driver's drive torque stays cut until this time, s.
+    drive_cut_until_s: f64,
     /// The last call's telemetry.
     pub telemetry: ControllerTelemetry,
     tally: Tally,
@@ -167,6 +174,7 @@ impl Core {
             ),
             reference_dynamics: params.flag("reference_dynamics"),
             reference_state: [0.0; 2],
+            drive_cut_until_s: f64::NEG_INFINITY,
             telemetry: ControllerTelemetry::default(),
             tally: Tally::default(),
         }
@@ -179,6 +187,7 @@ impl Core {
         self.telemetry = ControllerTelemetry::default();
         self.tally = Tally::default();
         self.reference_state = [0.0; 2];
+        self.drive_cut_until_s = f64::NEG_INFINITY;
     }
 
     /// Estimate the state and the reference from one reading (and start this call's
@@ -326,8 +335,8 @@ impl Core {
     }
 
     /// Turn the yaw-control force changes `df_yaw` (N) into the command: add the understeer
-    /// deceleration (the driver's drive torque cut, the front wheels braked in proportion to
-    /// their estimated loads), keep everything within the wheels' limits, and pass it
+    /// deceleration (the driver's drive torque cut, held for [`DRIVE_CUT_HOLD_S`] after the
+    /// last request; the front wheels braked in proportion to their estimated loads), keep everything within the wheels' limits, and pass it
     /// through the slip limiter. Records it; `requested_nm` is the yaw moment the law
     /// asked for.
     pub fn finish(
@@ -340,7 +349,10 @@ impl Core {
         r: &Reference,
     ) -> Allocation {
         let decel = self.understeer_decel_mps2(s, e, r);
-        let a = if decel > 0.0 {
+        if decel > 0.0 {
+            self.drive_cut_until_s = s.time_s + DRIVE_CUT_HOLD_S;
+        }
+        let a = if s.time_s < self.drive_cut_until_s {
             let cut = DriverRequest {
                 drive_torque_nm: driver.drive_torque_nm.map(|t| t.min(0.0)),
                 ..*driver

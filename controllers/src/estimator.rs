@@ -62,6 +62,8 @@ pub struct Estimate {
     pub wheel_load_n: [f64; 4],
     /// Mean front road-wheel angle of the driver, rad.
     pub road_wheel_angle_rad: f64,
+    /// Measured lateral acceleration, m/s^2.
+    pub ay_mps2: f64,
 }
 
 /// The sideslip and friction estimator (see the module documentation).
@@ -160,6 +162,7 @@ impl Estimator {
             mu: self.mu,
             wheel_load_n: car.wheel_loads_n(s.ax_mps2, s.ay_mps2),
             road_wheel_angle_rad: delta,
+            ay_mps2: s.ay_mps2,
         }
     }
 }

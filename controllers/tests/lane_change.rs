@@ -1,0 +1,77 @@
+//! ISO 3888-1 double lane changes where the passive car loses control, side by side with
+//! each controller: the seed car at 80 km/h on mu 0.3 (it cannot make the course and
+//! understeers off it) and at 120 km/h on a dry road (it spins out of the second lane
+//! change and leaves the course), the sedan and the ev_awd at 80 km/h on a dry road (they
+//! slide through the course with 18-19 deg of sideslip). With a controller the car never
+//! spins; where the passive car slides it slides less (its peak sideslip is lower); at 120
+//! km/h it stays on the course.
+//! Cone hits are printed, not asserted: the controllers do not make an impossible course
+//! possible, and a car that stays on the course longer can hit more cones than one that
+//! left it (see the README).
+
+mod common;
+
+use common::{maneuver, metric, peak_abs, run, vehicle, ACTIVE};
+use yawlab_maneuvers::ManeuverOptions;
+use yawlab_sim::Ending;
+
+/// `slip_margin_deg`: how much more than the passive car's peak sideslip is accepted (0.3
+/// deg of noise; more where the passive car barely slides because it understeers off the
+/// course, see the mu 0.3 case).
+fn check(car: &str, options: ManeuverOptions, stays_on_course: bool, slip_margin_deg: f64) {
+    let v = vehicle(car);
+    let label = format!("{car} {:?} km/h mu {:?}", options.speed_kmh, options.mu);
+    let m = maneuver("lane_change", &v, options);
+    let passive = run(&v, &*m, "none");
+    let passive_slip = peak_abs(&passive, "sideslip_rad").to_degrees();
+    eprintln!(
+        "{label} none: {:?}, cones {}, peak sideslip {passive_slip:.1} deg",
+        passive.ending,
+        metric(&passive.report, "cones hit")
+    );
+    for c in ACTIVE {
+        let r = run(&v, &*m, c);
+        let slip = peak_abs(&r, "sideslip_rad").to_degrees();
+        eprintln!(
+            "{label} {c}: {:?}, cones {}, peak sideslip {slip:.1} deg",
+            r.ending,
+            metric(&r.report, "cones hit")
+        );
+        assert_ne!(r.ending, Ending::Spun, "{label} {c}");
+        assert!(
+            slip <= passive_slip + slip_margin_deg,
+            "{label} {c}: {slip} vs {passive_slip}"
+        );
+        if stays_on_course {
+            assert_eq!(r.ending, Ending::Completed, "{label} {c}");
+        }
+    }
+}
+
+#[test]
+fn seed_car_on_mu_0_3_at_80_kmh() {
+    let options = ManeuverOptions {
+        mu: Some(0.3),
+        ..ManeuverOptions::default()
+    };
+    // The passive car understeers straight off the course with 1.5 deg of sideslip; the
+    // controllers turn it further into the course and it slides more (4-6 deg), still far
+    // from a spin. Measured, not a goal: see the README's notes on this case.
+    check("seed_car", options, false, 5.0);
+}
+
+#[test]
+fn seed_car_at_120_kmh() {
+    let options = ManeuverOptions {
+        speed_kmh: Some(120.0),
+        ..ManeuverOptions::default()
+    };
+    check("seed_car", options, true, 0.3);
+}
+
+#[test]
+fn sedan_and_ev_awd_at_80_kmh() {
+    for car in ["sedan", "ev_awd"] {
+        check(car, ManeuverOptions::default(), false, 0.3);
+    }
+}
