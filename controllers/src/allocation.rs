@@ -142,10 +142,15 @@ impl SlipLimiter {
 pub struct Allocation {
     /// The torque commands.
     pub command: ActuatorCommand,
-    /// The force changes applied, N.
+    /// The force changes applied, N (from the driver's request as the allocation used it:
+    /// with the drive torque cut while the understeer deceleration holds it).
     pub force_change_n: [f64; 4],
     /// Their yaw moment about the CG, N*m.
     pub yaw_moment_nm: f64,
+    /// The limits the force changes were kept within, N ([`Allocator::force_bounds`]; with
+    /// [`crate::core::Core::finish`], widened by the drive torque the traction control may
+    /// take from a wheel driven through a differential).
+    pub bounds_n: ForceBounds,
 }
 
 /// The allocator of one controller.
@@ -279,6 +284,7 @@ impl Allocator {
             command,
             force_change_n: applied,
             yaw_moment_nm: (0..4).map(|i| arms[i] * applied[i]).sum(),
+            bounds_n: self.force_bounds(driver, e),
         }
     }
 

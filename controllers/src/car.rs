@@ -14,6 +14,8 @@ pub struct WheelActuators {
     pub motor_max_nm: Option<f64>,
     /// Largest brake torque, N*m.
     pub brake_max_nm: f64,
+    /// Largest drive torque the powertrain gives this wheel, N*m (0: undriven).
+    pub drive_max_nm: f64,
 }
 
 /// The car as the controllers see it.
@@ -71,6 +73,11 @@ impl Car {
             } else {
                 p.brakes.max_torque_rear_nm
             },
+            drive_max_nm: if driven[i] {
+                p.powertrain.max_wheel_torque_nm
+            } else {
+                0.0
+            },
         });
         Self {
             mass_kg: p.mass.mass_kg,
@@ -89,6 +96,28 @@ impl Car {
             brake_time_constant_s: p.brakes.time_constant_s,
             single_track: SingleTrack::from_vehicle(vehicle),
             tires: std::array::from_fn(|i| vehicle.tire(i).clone()),
+        }
+    }
+
+    /// The driver's request as the actuators can carry it out: each drive torque within the
+    /// powertrain's limit of its wheel (regenerative torque only where the wheel has its own
+    /// motor), each brake torque within 0 and the brake's limit. The plant clamps the same
+    /// way, so this is what the driver's request does.
+    pub fn effective_request(&self, d: &yawlab_sim::DriverRequest) -> yawlab_sim::DriverRequest {
+        yawlab_sim::DriverRequest {
+            drive_torque_nm: std::array::from_fn(|i| {
+                let a = self.actuators[i];
+                let low = if a.motor_max_nm.is_some() {
+                    -a.drive_max_nm
+                } else {
+                    0.0
+                };
+                d.drive_torque_nm[i].clamp(low.min(d.drive_torque_nm[i].min(0.0)), a.drive_max_nm)
+            }),
+            brake_torque_nm: std::array::from_fn(|i| {
+                d.brake_torque_nm[i].clamp(0.0, self.actuators[i].brake_max_nm)
+            }),
+            ..*d
         }
     }
 

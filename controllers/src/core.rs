@@ -352,32 +352,44 @@ impl Core {
         if decel > 0.0 {
             self.drive_cut_until_s = s.time_s + DRIVE_CUT_HOLD_S;
         }
-        let a = if s.time_s < self.drive_cut_until_s {
-            let cut = DriverRequest {
-                drive_torque_nm: driver.drive_torque_nm.map(|t| t.min(0.0)),
-                ..*driver
-            };
-            let bounds = self.allocator.force_bounds(&cut, e);
-            // On the front wheels: braking them takes grip from the front axle, which
-            // steadies the car; braking the rear would take it from the rear.
-            let front = e.wheel_load_n[0] + e.wheel_load_n[1];
-            let df: [f64; 4] = std::array::from_fn(|i| {
-                let brake = if i < 2 {
-                    self.car.mass_kg * decel * e.wheel_load_n[i] / front
-                } else {
-                    0.0
-                };
-                (df_yaw[i] - brake).clamp(bounds[i].0, bounds[i].1)
-            });
-            let mut a = self.allocator.apply_forces(df, &cut, e, s, self.dt_s);
-            for i in 0..4 {
-                a.command.drive_torque_delta_nm[i] +=
-                    cut.drive_torque_nm[i] - driver.drive_torque_nm[i];
+        let cutting = s.time_s < self.drive_cut_until_s;
+        let effective = self.car.effective_request(driver);
+        let used = if cutting {
+            DriverRequest {
+                drive_torque_nm: effective.drive_torque_nm.map(|t| t.min(0.0)),
+                ..effective
             }
-            a
         } else {
-            self.allocator.apply_forces(df_yaw, driver, e, s, self.dt_s)
+            effective
         };
+        let bounds = self.allocator.force_bounds(&used, e);
+        // The deceleration on the front wheels: braking them takes grip from the front
+        // axle, which steadies the car; braking the rear would take it from the rear.
+        let front = e.wheel_load_n[0] + e.wheel_load_n[1];
+        let df: [f64; 4] = std::array::from_fn(|i| {
+            let brake = if i < 2 {
+                self.car.mass_kg * decel * e.wheel_load_n[i] / front
+            } else {
+                0.0
+            };
+            (df_yaw[i] - brake).clamp(bounds[i].0, bounds[i].1)
+        });
+        let mut a = self.allocator.apply_forces(df, &used, e, s, self.dt_s);
+        // The limits the command keeps: the allocation's, and for a wheel driven through a
+        // differential the drive torque the traction control may take away.
+        a.bounds_n = std::array::from_fn(|i| {
+            let (lo, hi) = bounds[i];
+            let engine = if self.car.actuators[i].motor_max_nm.is_none() {
+                used.drive_torque_nm[i].max(0.0) / self.car.wheel_radius_m[i]
+            } else {
+                0.0
+            };
+            (lo - engine, hi)
+        });
+        for i in 0..4 {
+            a.command.drive_torque_delta_nm[i] +=
+                used.drive_torque_nm[i] - driver.drive_torque_nm[i];
+        }
         self.telemetry.deceleration_request_mps2 = decel;
         self.record(requested_nm, &a);
         a
@@ -396,11 +408,12 @@ impl Core {
     ) -> Allocation {
         let oversteer =
             mz_nm * s.yaw_rate_radps.signum() < 0.0 || mz_nm * r.yaw_rate_radps.signum() < 0.0;
-        let bounds = self.allocator.force_bounds(driver, e);
+        let effective = self.car.effective_request(driver);
+        let bounds = self.allocator.force_bounds(&effective, e);
         let df = self.allocator.moment_to_forces(
             mz_nm,
             &bounds,
-            driver,
+            &effective,
             e.road_wheel_angle_rad,
             oversteer,
         );

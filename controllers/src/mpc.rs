@@ -310,7 +310,24 @@ pub struct Mpc {
     last_u_kn: [f64; NU],
     last_delta: Option<(f64, f64)>,
     reference: Vec<(f64, f64)>,
+    last_solved: Option<SolvedStep>,
     tally: SolveTally,
+}
+
+/// What the last step that used the QP's solution applied, against the limits it was given.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolvedStep {
+    /// The per-wheel force-change limits of the QP, N.
+    pub bounds_n: crate::allocation::ForceBounds,
+    /// The QP's first input, N.
+    pub solution_n: [f64; NU],
+    /// The force changes applied (after the understeer deceleration and the slip limiter),
+    /// N.
+    pub applied_n: [f64; NU],
+    /// The limits the applied force changes were kept within (those of the QP, or, while
+    /// the understeer intervention cuts the driver's drive torque, those of the cut
+    /// request), N.
+    pub applied_bounds_n: crate::allocation::ForceBounds,
 }
 
 impl std::fmt::Debug for Mpc {
@@ -465,12 +482,19 @@ impl Mpc {
             last_u_kn: [0.0; NU],
             last_delta: None,
             reference: Vec::with_capacity(n),
+            last_solved: None,
             tally: SolveTally {
                 iterations: Vec::with_capacity(steps),
                 times_s: Vec::with_capacity(steps),
                 ..SolveTally::default()
             },
         })
+    }
+
+    /// The last step solved by the QP (`None` before the first, or when the last step was
+    /// not solved by it).
+    pub fn last_solved(&self) -> Option<SolvedStep> {
+        self.last_solved
     }
 
     /// The horizon, steps.
@@ -518,7 +542,8 @@ impl Mpc {
                 self.b[NX * k + j] = c[j] + if k == 0 { ax0[j] } else { 0.0 };
             }
         }
-        let bounds = self.core.allocator.force_bounds(driver, e);
+        let effective = self.core.car.effective_request(driver);
+        let bounds = self.core.allocator.force_bounds(&effective, e);
         let kn: [(f64, f64); NU] = bounds.map(|(lo, hi)| (lo / 1000.0, hi / 1000.0));
         let l = &self.layout;
         for j in 0..l.blocks() {
@@ -631,6 +656,7 @@ impl Controller for Mpc {
     }
 
     fn update(&mut self, s: &Sensors, driver: &DriverRequest) -> ActuatorCommand {
+        self.last_solved = None;
         let (e, r) = self.core.observe(s);
         if !self.core.active_speed(&e) {
             self.last_u_kn = [0.0; NU];
@@ -685,6 +711,12 @@ impl Controller for Mpc {
         let arms = self.core.car.yaw_arms_m(e.road_wheel_angle_rad);
         let requested: f64 = (0..NU).map(|i| arms[i] * df[i]).sum();
         let a = self.core.finish(requested, df, s, driver, &e, &r);
+        self.last_solved = Some(SolvedStep {
+            bounds_n: bounds.map(|(lo, hi)| (lo * 1000.0, hi * 1000.0)),
+            solution_n: u.map(|v| v * 1000.0),
+            applied_n: a.force_change_n,
+            applied_bounds_n: a.bounds_n,
+        });
         self.last_u_kn = a.force_change_n.map(|f| f / 1000.0);
         a.command
     }
