@@ -411,3 +411,134 @@ fn controller_parameters_come_from_toml_and_bad_keys_are_named() {
     assert_eq!(err.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&err.stderr).contains("broken.toml"));
 }
+
+#[test]
+fn list_describes_every_controller() {
+    let o = maneuver(&["--list"]);
+    let text = stdout(&o);
+    for (name, description) in yawlab_controllers::CONTROLLERS {
+        let line = text
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(name))
+            .unwrap_or_else(|| panic!("--list lacks {name}:\n{text}"));
+        assert!(line.contains(description), "{line}");
+    }
+    assert!(text.contains("ev_awd"), "{text}");
+}
+
+#[test]
+fn wrong_controller_parameters_are_refused_naming_the_key() {
+    let dir = tmp("controller_parameters");
+    for (controller, text, key) in [
+        ("pid", "kq = 1.0", "kq"),
+        ("pid", "kp = nan", "kp"),
+        ("pid", "kp = -5.0", "kp"),
+        ("lqr", "q_yaw_rate = 'high'", "q_yaw_rate"),
+        ("mpc", "horizon = 1", "horizon"),
+        ("mpc", "horizon = 500", "horizon"),
+        ("mpc", "steering = 'guessed'", "steering"),
+        ("mpc", "controller = 'pid'", "controller"),
+    ] {
+        let file = dir.join(format!("{key}.toml"));
+        std::fs::write(&file, format!("{text}\n")).unwrap();
+        let o = maneuver(&[
+            "seed_straight",
+            "--controller",
+            controller,
+            "--controller-config",
+            file.to_str().unwrap(),
+        ]);
+        assert_no_panic(&o);
+        assert_eq!(o.status.code(), Some(1), "{text}: {}", stderr(&o));
+        let err = stderr(&o);
+        assert!(
+            err.contains(&format!("{key}.toml")) && err.contains(key),
+            "{text}: {err}"
+        );
+    }
+}
+
+#[test]
+fn a_controller_run_reports_what_the_controller_did() {
+    let config = tmp("mpc_config").join("mpc.toml");
+    std::fs::write(&config, "horizon = 10\nq_yaw_rate = 300.0\n").unwrap();
+    let (folder, table) = run_ok(
+        "mpc_run",
+        &[
+            "sine_with_dwell",
+            "--single",
+            "--controller",
+            "mpc",
+            "--controller-config",
+            config.to_str().unwrap(),
+        ],
+    );
+    assert!(
+        table.contains("QP solves") && table.contains("sensors"),
+        "{table}"
+    );
+    let json = summary_json(&folder);
+    let c = &json["controller"];
+    assert_eq!(c["name"], "mpc");
+    assert_eq!(c["sensors"], "production");
+    assert_eq!(c["true_sideslip_given"], false);
+    let stats = c["statistics"].as_array().unwrap();
+    let stat = |name: &str| {
+        stats
+            .iter()
+            .find(|m| m["name"] == name)
+            .unwrap_or_else(|| panic!("no {name}"))["value"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(stat("QP solves") > 10.0);
+    assert_eq!(stat("QP solved"), stat("QP solves"));
+    // The trace has the controller's channels.
+    let header = std::fs::read_to_string(folder.join("trace.csv")).unwrap();
+    let header = header.lines().next().unwrap();
+    for channel in [
+        "controller_yaw_rate_reference_radps",
+        "controller_sideslip_estimate_rad",
+        "yaw_moment_applied_nm",
+        "solver_status",
+        "brake_delta_fl_nm",
+    ] {
+        assert!(header.split(',').any(|c| c == channel), "{channel}");
+    }
+}
+
+#[test]
+fn ideal_sensors_give_the_true_sideslip_and_say_so() {
+    let (folder, table) = run_ok(
+        "ideal_sensors",
+        &[
+            "lane_change",
+            "--controller",
+            "pid",
+            "--sensors",
+            "ideal",
+            "--duration",
+            "2",
+        ],
+    );
+    assert!(table.contains("true sideslip"), "{table}");
+    let json = summary_json(&folder);
+    assert_eq!(json["controller"]["sensors"], "ideal");
+    assert_eq!(json["controller"]["true_sideslip_given"], true);
+    let text = std::fs::read_to_string(folder.join("trace.csv")).unwrap();
+    let mut rows = csv::Reader::from_reader(text.as_bytes());
+    let names: Vec<String> = rows.headers().unwrap().iter().map(String::from).collect();
+    let truth = names.iter().position(|n| n == "sideslip_rad").unwrap();
+    let estimate = names
+        .iter()
+        .position(|n| n == "controller_sideslip_estimate_rad")
+        .unwrap();
+    let speed = names.iter().position(|n| n == "speed_mps").unwrap();
+    for row in rows.records().map(|r| r.unwrap()).skip(20) {
+        let v = |i: usize| row[i].parse::<f64>().unwrap();
+        if v(speed) > 5.0 {
+            // Held between controller calls (100 Hz), so within a control period's change.
+            assert!((v(estimate) - v(truth)).abs() < 2e-3, "{row:?}");
+        }
+    }
+}
