@@ -24,6 +24,9 @@
 //! - yaw resonance frequency: frequency of the largest `|H_r|`, Hz (0 when the gain only
 //!   falls);
 //! - peak / steady ratio: `max |H_r| / H_r(0)`;
+//! - yaw-rate bandwidth: the lowest frequency where `|H_r|` falls to `H_r(0) / sqrt 2`
+//!   (-3 dB), interpolated linearly between grid points, Hz (reported as "above" the
+//!   analysed range when the gain stays higher up to its end);
 //! - phase lag of yaw rate and of lateral acceleration at 1 Hz: `-arg H(1 Hz)`, deg, with
 //!   the phase unwrapped along the grid from 0 Hz.
 //!
@@ -108,6 +111,9 @@ pub struct PulseResponse {
     pub yaw_resonance_hz: f64,
     /// Largest yaw-rate gain over the steady-state one.
     pub peak_to_steady_ratio: f64,
+    /// Lowest frequency where the yaw-rate gain is down 3 dB from its steady state, Hz
+    /// (`None`: not within the analysed range).
+    pub yaw_rate_bandwidth_hz: Option<f64>,
     /// Yaw-rate phase lag at the phase frequency, deg.
     pub yaw_rate_phase_lag_deg: f64,
     /// Lateral acceleration phase lag at the phase frequency, deg.
@@ -278,11 +284,20 @@ impl PulseSteer {
             .iter()
             .copied()
             .find(|p| (p.frequency_hz - f1).abs() < 1e-12);
+        let half_power = steady.yaw_rate_gain / 2f64.sqrt();
+        let bandwidth = points.windows(2).find_map(|w| {
+            let (a, b) = (w[0], w[1]);
+            (a.yaw_rate_gain >= half_power && b.yaw_rate_gain < half_power).then(|| {
+                let u = (a.yaw_rate_gain - half_power) / (a.yaw_rate_gain - b.yaw_rate_gain);
+                a.frequency_hz + u * (b.frequency_hz - a.frequency_hz)
+            })
+        });
         Some(PulseResponse {
             steady_yaw_rate_gain: steady.yaw_rate_gain,
             steady_lateral_acceleration_gain: steady.lateral_acceleration_gain,
             yaw_resonance_hz: resonance.frequency_hz,
             peak_to_steady_ratio: resonance.yaw_rate_gain / steady.yaw_rate_gain,
+            yaw_rate_bandwidth_hz: bandwidth,
             yaw_rate_phase_lag_deg: at_f1.map_or(f64::NAN, |p| -p.yaw_rate_phase_rad.to_degrees()),
             lateral_acceleration_phase_lag_deg: at_f1
                 .map_or(f64::NAN, |p| -p.lateral_acceleration_phase_rad.to_degrees()),
@@ -358,6 +373,10 @@ impl Maneuver for PulseSteer {
             ),
             Metric::info("yaw resonance frequency", r.yaw_resonance_hz, "Hz"),
             Metric::info("yaw-rate gain peak / steady", r.peak_to_steady_ratio, ""),
+            match r.yaw_rate_bandwidth_hz {
+                Some(f) => Metric::info("yaw-rate bandwidth (-3 dB)", f, "Hz"),
+                None => Metric::info("yaw-rate bandwidth (-3 dB) above", r.max_frequency_hz, "Hz"),
+            },
             Metric::info(
                 &format!("yaw-rate gain at {f1} Hz"),
                 r.yaw_rate_gain_at_phase_frequency,

@@ -6,7 +6,8 @@
 //!   model itself (RK4 at 1 ms, the maneuver's pulse), the measured yaw-rate and
 //!   lateral-acceleration responses equal `H(jw) = C (jw I - A)^-1 B` of its continuous
 //!   matrices within 0.01 % in gain and 0.01 deg in phase from 0 to 3 Hz (the residual,
-//!   3e-5 at 3 Hz, is the sampling of the transforms at 1 kHz);
+//!   3e-5 at 3 Hz, is the sampling of the transforms at 1 kHz), and its -3 dB yaw-rate
+//!   bandwidth is the model's within 0.01 Hz (or both lie above the analysed range);
 //! - at a low amplitude (1 m/s^2 peak) the plant's yaw-rate response `r(jw) / delta_H(jw)`
 //!   matches the model's within 10 % in gain and 10 deg in phase at 0.5 Hz and 1 Hz. The
 //!   plant's extra understeer (tire aligning moments, see tests/step_steer.rs) lowers its
@@ -142,6 +143,27 @@ fn analysis_recovers_the_transfer_function_of_a_linear_trace() {
     }
     // The model-sized pulse reaches the 4 m/s^2 peak in the model itself.
     let r = pulse.response(&trace).unwrap();
+    // The -3 dB bandwidth is the model's, found on a 0.1 mHz grid of its transfer function.
+    let gain = |f: f64| {
+        let h = model_response(&model, v, f).0;
+        h.0.hypot(h.1)
+    };
+    let half = gain(0.0) / 2f64.sqrt();
+    let model_bandwidth = (1..50_000)
+        .map(|k| k as f64 * 1e-4)
+        .find(|f| gain(*f) < half);
+    match (model_bandwidth, r.yaw_rate_bandwidth_hz) {
+        (Some(m), Some(b)) if m < r.max_frequency_hz => {
+            assert!(
+                (b - m).abs() < 0.01,
+                "bandwidth {b} Hz vs the model's {m} Hz"
+            )
+        }
+        (m, b) => assert!(
+            m.is_none_or(|m| m >= r.max_frequency_hz - 0.01) && b.is_none(),
+            "{m:?} {b:?}"
+        ),
+    }
     assert!((r.peak_ay_mps2 - 4.0).abs() < 0.01, "{}", r.peak_ay_mps2);
 }
 
