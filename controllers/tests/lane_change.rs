@@ -5,9 +5,11 @@
 //! slide through the course with 18-19 deg of sideslip). With a controller the car never
 //! spins; where the passive car slides it slides less (its peak sideslip is lower); at 120
 //! km/h it stays on the course.
-//! Cone hits are printed, not asserted: the controllers do not make an impossible course
-//! possible, and a car that stays on the course longer can hit more cones than one that
-//! left it (see the README).
+//! The sedan and the ev_awd hit fewer cones with each controller (6 and 10 passive, 0-2
+//! controlled). For the seed car cone hits are printed, not asserted: on mu 0.3 the course
+//! is beyond the friction at 80 km/h with or without a controller (5 cones each), and at 120
+//! km/h the controlled car stays on the course and hits more cones over the whole course than
+//! the passive car did before it left it (see the README).
 
 mod common;
 
@@ -18,12 +20,20 @@ use yawlab_sim::Ending;
 /// `slip_margin_deg`: how much more than the passive car's peak sideslip is accepted (0.3
 /// deg of noise; more where the passive car barely slides because it understeers off the
 /// course, see the mu 0.3 case).
-fn check(car: &str, options: ManeuverOptions, stays_on_course: bool, slip_margin_deg: f64) {
+/// `fewer_cones`: the controllers must hit fewer cones than the passive car.
+fn check(
+    car: &str,
+    options: ManeuverOptions,
+    stays_on_course: bool,
+    slip_margin_deg: f64,
+    fewer_cones: bool,
+) {
     let v = vehicle(car);
     let label = format!("{car} {:?} km/h mu {:?}", options.speed_kmh, options.mu);
     let m = maneuver("lane_change", &v, options);
     let passive = run(&v, &*m, "none");
     let passive_slip = peak_abs(&passive, "sideslip_rad").to_degrees();
+    let passive_cones = metric(&passive.report, "cones hit");
     eprintln!(
         "{label} none: {:?}, cones {}, peak sideslip {passive_slip:.1} deg",
         passive.ending,
@@ -45,6 +55,13 @@ fn check(car: &str, options: ManeuverOptions, stays_on_course: bool, slip_margin
         if stays_on_course {
             assert_eq!(r.ending, Ending::Completed, "{label} {c}");
         }
+        if fewer_cones {
+            let cones = metric(&r.report, "cones hit");
+            assert!(
+                cones < passive_cones,
+                "{label} {c}: {cones} vs {passive_cones}"
+            );
+        }
     }
 }
 
@@ -57,7 +74,7 @@ fn seed_car_on_mu_0_3_at_80_kmh() {
     // The passive car understeers straight off the course with 1.5 deg of sideslip; the
     // controllers turn it further into the course and it slides more (4-6 deg), still far
     // from a spin. Measured, not a goal: see the README's notes on this case.
-    check("seed_car", options, false, 5.0);
+    check("seed_car", options, false, 5.0, false);
 }
 
 #[test]
@@ -66,12 +83,12 @@ fn seed_car_at_120_kmh() {
         speed_kmh: Some(120.0),
         ..ManeuverOptions::default()
     };
-    check("seed_car", options, true, 0.3);
+    check("seed_car", options, true, 0.3, false);
 }
 
 #[test]
 fn sedan_and_ev_awd_at_80_kmh() {
     for car in ["sedan", "ev_awd"] {
-        check(car, ManeuverOptions::default(), false, 0.3);
+        check(car, ManeuverOptions::default(), true, 0.3, true);
     }
 }
