@@ -367,7 +367,7 @@ pub fn markdown_table(specs: &[ParamSpec]) -> String {
             p.unit,
             p.default_text(),
             p.range_text(),
-            p.doc
+            p.doc.replace('|', "\\|")
         ));
     }
     s

@@ -37,7 +37,7 @@ pub const COMMON_PARAMS: [ParamSpec; 11] = [
         0.12,
         0.02,
         0.5,
-        "|longitudinal slip| beyond which the slip limiter withdraws the added torque",
+        "|longitudinal slip| beyond which the slip limiter (ABS, traction control) cuts the wheel's torque",
     ),
     ParamSpec::number(
         "deadband_radps",
