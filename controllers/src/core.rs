@@ -114,6 +114,7 @@ pub struct Reference {
 /// Figures accumulated over a run.
 #[derive(Clone, Copy, Debug, Default)]
 struct Tally {
+    unusable: u64,
     calls: u64,
     active: u64,
     abs_moment_sum: f64,
@@ -188,6 +189,32 @@ impl Core {
         self.tally = Tally::default();
         self.reference_state = [0.0; 2];
         self.drive_cut_until_s = f64::NEG_INFINITY;
+    }
+
+    /// False (and counted) when a reading or the driver's request holds a number that is
+    /// not finite: the controller then commands nothing, so a NaN never travels into the
+    /// plant.
+    pub fn usable(&mut self, s: &Sensors, d: &DriverRequest) -> bool {
+        let finite = [
+            s.time_s,
+            s.speed_mps,
+            s.yaw_rate_radps,
+            s.ax_mps2,
+            s.ay_mps2,
+            s.steering_wheel_angle_rad,
+            d.steering_wheel_angle_rad,
+        ]
+        .iter()
+        .chain(&s.wheel_speed_radps)
+        .chain(&d.drive_torque_nm)
+        .chain(&d.brake_torque_nm)
+        .chain(s.true_sideslip_rad.iter())
+        .all(|v| v.is_finite());
+        if !finite {
+            self.tally.unusable += 1;
+            self.telemetry = ControllerTelemetry::default();
+        }
+        finite
     }
 
     /// Estimate the state and the reference from one reading (and start this call's
@@ -390,6 +417,20 @@ impl Core {
             a.command.drive_torque_delta_nm[i] +=
                 used.drive_torque_nm[i] - driver.drive_torque_nm[i];
         }
+        let c = &a.command;
+        let finite = c
+            .drive_torque_delta_nm
+            .iter()
+            .chain(&c.brake_torque_delta_nm)
+            .all(|v| v.is_finite())
+            && c.steer_addition_rad.is_finite();
+        if !finite {
+            // Never reached with finite readings; a guard, not a path.
+            a = Allocation {
+                bounds_n: a.bounds_n,
+                ..Allocation::default()
+            };
+        }
         self.telemetry.deceleration_request_mps2 = decel;
         self.record(requested_nm, &a);
         a
@@ -452,6 +493,7 @@ impl Core {
             ),
             Metric::info("mean |yaw moment applied|", t.abs_moment_sum / n, "N*m"),
             Metric::info("peak |yaw moment applied|", t.peak_moment, "N*m"),
+            Metric::info("unusable readings (no command)", t.unusable as f64, "calls"),
             Metric::info(
                 "slip-limiter interventions",
                 self.allocator.limiter.interventions as f64,

@@ -183,6 +183,9 @@ impl Controller for Lqr {
     }
 
     fn update(&mut self, s: &Sensors, driver: &DriverRequest) -> ActuatorCommand {
+        if !self.core.usable(s, driver) {
+            return ActuatorCommand::default();
+        }
         let (e, r) = self.core.observe(s);
         if !self.core.active_speed(&e) {
             return ActuatorCommand::default();

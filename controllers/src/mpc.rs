@@ -656,6 +656,9 @@ impl Controller for Mpc {
     }
 
     fn update(&mut self, s: &Sensors, driver: &DriverRequest) -> ActuatorCommand {
+        if !self.core.usable(s, driver) {
+            return ActuatorCommand::default();
+        }
         self.last_solved = None;
         let (e, r) = self.core.observe(s);
         if !self.core.active_speed(&e) {
