@@ -17,9 +17,10 @@
 //! The law acts on the error from the reference state: `r_ref` (the shared yaw-rate
 //! reference) and `beta_ref`, the reference model's sideslip
 //! ([`crate::core::Core::sideslip_reference_rad`]) bounded by `atan(0.02 mu g)`, so that a car
-//! in its linear range, which has about these, gets no moment. Each error passes a deadband (the
-//! shared yaw-rate deadband of [`crate::core::Reference`], `sideslip_deadband_rad`); then `M_z = -K [beta - beta_ref, r - r_ref]`,
-//! bounded by `max_yaw_moment_nm` and allocated as the PID's is. Sideslip: the shared
+//! in its linear range, which has about these, gets no moment. Each error passes a deadband
+//! (the shared yaw-rate deadband of [`crate::core::Reference`], `sideslip_deadband_rad`);
+//! then `M_z = -K [beta - beta_ref, r - r_ref]`, bounded by `max_yaw_moment_nm` and
+//! allocated as the PID's is. Sideslip: the shared
 //! estimator's; friction: configured `mu`, lowered by the estimator when `estimate_mu`.
 
 use nalgebra::{Matrix2, RowVector2, Vector2};

@@ -644,15 +644,16 @@ impl Controller for Mpc {
         }
         self.last_u_kn = [0.0; NU];
         self.last_delta = None;
-        self.tally.solves = 0;
-        self.tally.solved = 0;
-        self.tally.almost = 0;
-        self.tally.failed = 0;
-        self.tally.fallbacks = 0;
-        self.tally.idle = 0;
-        self.tally.over_period = 0;
-        self.tally.iterations.clear();
-        self.tally.times_s.clear();
+        // A fresh tally that keeps the buffers' capacity.
+        let mut iterations = std::mem::take(&mut self.tally.iterations);
+        let mut times_s = std::mem::take(&mut self.tally.times_s);
+        iterations.clear();
+        times_s.clear();
+        self.tally = SolveTally {
+            iterations,
+            times_s,
+            ..SolveTally::default()
+        };
     }
 
     fn update(&mut self, s: &Sensors, driver: &DriverRequest) -> ActuatorCommand {

@@ -101,19 +101,24 @@ fn radius_estimate_wheels(vehicle: &Vehicle, torques_nm: [f64; 4]) -> f64 {
 fn equal_rear_torques_drive_straight() {
     let vehicle = load_vehicle("seed_car").unwrap();
     let (_, s) = drive(&vehicle, 100.0, 100.0);
+    assert_straight("100 / 100 N*m", &s);
+}
+
+/// The car drove off (over 20 m, above 4.5 m/s) and exactly straight.
+fn assert_straight(label: &str, s: &VehicleState) {
     eprintln!(
-        "100 / 100 N*m: x {:.3} m, y {:e} m, yaw {:e} rad, v {:.3} m/s",
+        "{label}: x {:.3} m, y {:e} m, yaw {:e} rad, v {:.3} m/s",
         s.x_m, s.y_m, s.yaw_rad, s.vx_mps
     );
     assert!(
         s.x_m > 20.0 && s.vx_mps > 4.5,
-        "it drove off: x {} m",
+        "{label}: it drove off: x {} m",
         s.x_m
     );
-    assert!(s.y_m.abs() < 1e-3, "lateral drift {} m", s.y_m);
+    assert!(s.y_m.abs() < 1e-3, "{label}: lateral drift {} m", s.y_m);
     assert!(
         s.yaw_rad.abs() < 1e-6 && s.vy_mps.abs() < 1e-9,
-        "yaw {} rad",
+        "{label}: yaw {} rad",
         s.yaw_rad
     );
 }
@@ -175,21 +180,7 @@ fn unequal_rear_torques_curve_toward_the_side_with_less_torque() {
 fn ev_awd_equal_torques_on_the_four_wheels_drive_straight() {
     let vehicle = load_vehicle("ev_awd").unwrap();
     let (_, s) = drive_wheels(&vehicle, [100.0; 4]);
-    eprintln!(
-        "ev_awd 4 x 100 N*m: x {:.3} m, y {:e} m, yaw {:e} rad, v {:.3} m/s",
-        s.x_m, s.y_m, s.yaw_rad, s.vx_mps
-    );
-    assert!(
-        s.x_m > 20.0 && s.vx_mps > 4.5,
-        "it drove off: x {} m",
-        s.x_m
-    );
-    assert!(s.y_m.abs() < 1e-3, "lateral drift {} m", s.y_m);
-    assert!(
-        s.yaw_rad.abs() < 1e-6 && s.vy_mps.abs() < 1e-9,
-        "yaw {} rad",
-        s.yaw_rad
-    );
+    assert_straight("ev_awd 4 x 100 N*m", &s);
 }
 
 #[test]
