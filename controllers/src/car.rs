@@ -99,20 +99,15 @@ impl Car {
         }
     }
 
-    /// The driver's request as the actuators can carry it out: each drive torque within the
-    /// powertrain's limit of its wheel (regenerative torque only where the wheel has its own
-    /// motor), each brake torque within 0 and the brake's limit. The plant clamps the same
-    /// way, so this is what the driver's request does.
+    /// The driver's request as the actuators can carry it out, clamped as the plant clamps
+    /// it: each driven wheel's drive torque within the powertrain's limit both ways, an
+    /// undriven wheel's none, each brake torque within 0 and the brake's limit. So this is
+    /// what the driver's request does.
     pub fn effective_request(&self, d: &yawlab_sim::DriverRequest) -> yawlab_sim::DriverRequest {
         yawlab_sim::DriverRequest {
             drive_torque_nm: std::array::from_fn(|i| {
-                let a = self.actuators[i];
-                let low = if a.motor_max_nm.is_some() {
-                    -a.drive_max_nm
-                } else {
-                    0.0
-                };
-                d.drive_torque_nm[i].clamp(low.min(d.drive_torque_nm[i].min(0.0)), a.drive_max_nm)
+                let max = self.actuators[i].drive_max_nm;
+                d.drive_torque_nm[i].clamp(-max, max)
             }),
             brake_torque_nm: std::array::from_fn(|i| {
                 d.brake_torque_nm[i].clamp(0.0, self.actuators[i].brake_max_nm)

@@ -58,6 +58,10 @@ struct CarFigures {
     driven: [bool; 4],
     brake_share: [f64; 4],
     max_steering_wheel_rad: f64,
+    /// Largest drive torque of a driven wheel, N*m.
+    max_drive_nm: f64,
+    /// Largest brake torque per wheel, N*m.
+    max_brake_nm: [f64; 4],
 }
 
 impl CarFigures {
@@ -79,6 +83,13 @@ impl CarFigures {
             driven,
             brake_share: loads.map(|l| l / total),
             max_steering_wheel_rad: p.steering.max_road_wheel_angle_rad * p.steering.ratio,
+            max_drive_nm: p.powertrain.max_wheel_torque_nm,
+            max_brake_nm: [
+                p.brakes.max_torque_front_nm,
+                p.brakes.max_torque_front_nm,
+                p.brakes.max_torque_rear_nm,
+                p.brakes.max_torque_rear_nm,
+            ],
         }
     }
 }
@@ -105,7 +116,7 @@ impl SpeedController {
     }
 
     /// Drive and brake torques per wheel to reach `target_mps` from `speed_mps`, for a step
-    /// of `dt_s`.
+    /// of `dt_s`; each within its actuator's limit (a pedal asks for at most all there is).
     fn torques(&mut self, target_mps: f64, speed_mps: f64, dt_s: f64) -> ([f64; 4], [f64; 4]) {
         let error = target_mps - speed_mps;
         self.integral = (self.integral + error * dt_s).clamp(-5.0, 5.0);
@@ -117,12 +128,16 @@ impl SpeedController {
             let n = self.car.driven.iter().filter(|d| **d).count() as f64;
             for (d, driven) in drive.iter_mut().zip(self.car.driven) {
                 if driven {
-                    *d = total_nm / n;
+                    *d = (total_nm / n).min(self.car.max_drive_nm);
                 }
             }
         } else {
-            for (b, share) in brake.iter_mut().zip(self.car.brake_share) {
-                *b = -total_nm * share;
+            for ((b, share), max) in brake
+                .iter_mut()
+                .zip(self.car.brake_share)
+                .zip(self.car.max_brake_nm)
+            {
+                *b = (-total_nm * share).min(max);
             }
         }
         (drive, brake)
@@ -316,6 +331,8 @@ mod tests {
             driven: [false, false, true, true],
             brake_share: [0.25; 4],
             max_steering_wheel_rad: 9.0,
+            max_drive_nm: 1000.0,
+            max_brake_nm: [2000.0; 4],
         }
     }
 

@@ -67,7 +67,8 @@ pub struct RunResult {
     pub wall_s: f64,
     /// Controller timing.
     pub controller: ControllerTiming,
-    /// The controller's own figures over the run ([`Controller::statistics`]).
+    /// The controller's own figures over the run ([`Controller::statistics`]), followed, when
+    /// it has any, by what its trace channels show ([`Trace::controller_figures`]).
     pub controller_statistics: Vec<Metric>,
 }
 
@@ -183,6 +184,10 @@ pub fn run(
         timing.mean_s = controller_time.as_secs_f64() / timing.calls as f64;
     }
     let report = maneuver.evaluate(vehicle, &trace, ending);
+    let mut controller_statistics = controller.statistics();
+    if !controller_statistics.is_empty() {
+        controller_statistics.extend(trace.controller_figures());
+    }
     RunResult {
         simulated_s: state.time_s,
         trace,
@@ -190,6 +195,6 @@ pub fn run(
         ending,
         wall_s,
         controller: timing,
-        controller_statistics: controller.statistics(),
+        controller_statistics,
     }
 }

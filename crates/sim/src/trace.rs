@@ -5,6 +5,7 @@ use std::io::Write;
 use yawlab_vehicle::{Corner, VehicleInput, VehicleOutputs};
 
 use crate::controller::{ActuatorCommand, ControllerTelemetry};
+use crate::maneuver::Metric;
 
 /// Names of the vehicle-level channels, in column order (after them come the
 /// [`CONTROLLER_CHANNELS`], then the per-wheel channels of [`WHEEL_CHANNELS`] for fl, fr,
@@ -205,6 +206,56 @@ impl Trace {
                 k += 1;
             }
         }
+    }
+
+    /// What the controller did over the trace, from its channels: peak yaw moments asked
+    /// and applied, the largest per-wheel brake and drive changes, and the error of the
+    /// sideslip it used against the true one (RMS and peak over the samples above 5 m/s).
+    pub fn controller_figures(&self) -> Vec<Metric> {
+        let peak = |name: &str| crate::signal::peak_abs(self.channel(name));
+        let wheels = |pattern: &str| {
+            ["fl", "fr", "rl", "rr"]
+                .iter()
+                .map(|w| peak(&pattern.replace("{w}", w)))
+                .fold(0.0, f64::max)
+        };
+        let truth = self.channel("sideslip_rad");
+        let estimate = self.channel("controller_sideslip_estimate_rad");
+        let speed = self.channel("speed_mps");
+        let (mut sum, mut worst, mut n) = (0.0, 0.0f64, 0usize);
+        for k in 0..truth.len() {
+            if speed[k] > 5.0 {
+                let e = estimate[k] - truth[k];
+                sum += e * e;
+                worst = worst.max(e.abs());
+                n += 1;
+            }
+        }
+        let rms = if n > 0 { (sum / n as f64).sqrt() } else { 0.0 };
+        vec![
+            Metric::info(
+                "peak |yaw moment requested|",
+                peak("yaw_moment_request_nm"),
+                "N*m",
+            ),
+            Metric::info(
+                "peak |yaw moment applied| (trace)",
+                peak("yaw_moment_applied_nm"),
+                "N*m",
+            ),
+            Metric::info(
+                "largest brake-torque change",
+                wheels("brake_delta_{w}_nm"),
+                "N*m",
+            ),
+            Metric::info(
+                "largest drive-torque change",
+                wheels("drive_delta_{w}_nm"),
+                "N*m",
+            ),
+            Metric::info("sideslip used - true, RMS", rms.to_degrees(), "deg"),
+            Metric::info("sideslip used - true, peak", worst.to_degrees(), "deg"),
+        ]
     }
 
     /// Write as CSV: a header of channel names, then one row per sample.
