@@ -58,6 +58,8 @@ listed), or a bad option value.";
          maneuver lane_change --mu 0.3 --speed 60 --out out/lc_wet\n  \
          maneuver seed_torque_split --split-mu 1.0,0.3 --mirror\n  \
          maneuver step_steer --vehicle sedan --duration 5\n  \
+         maneuver sine_with_dwell --controller mpc --vehicle ev_awd\n  \
+         maneuver split_mu_braking --controller pid --controller-config pid.toml --sensors ideal\n  \
          maneuver lane_change --vehicle my_car.toml --tire data/tir/mf_185_80R14.tir"
     ),
     arg_required_else_help = true
@@ -71,11 +73,12 @@ pub struct Cli {
     #[arg(short, long)]
     pub list: bool,
 
-    /// Stability controller (see --list; `none`: the passive car).
+    /// Stability controller: none (the passive car), pid, lqr, mpc (see --list).
     #[arg(short, long, value_name = "NAME", default_value = DEFAULT_CONTROLLER)]
     pub controller: String,
 
-    /// The controller's parameters, a TOML table (keys as the controller documents them;
+    /// The controller's parameters, a TOML table (keys, units, defaults and ranges in
+    /// controllers/PARAMETERS.md;
     /// an optional `controller = "NAME"` must match --controller).
     #[arg(long, value_name = "FILE.toml")]
     pub controller_config: Option<std::path::PathBuf>,
