@@ -35,17 +35,25 @@ fn check(
     let passive_slip = peak_abs(&passive, "sideslip_rad").to_degrees();
     let passive_cones = metric(&passive.report, "cones hit");
     eprintln!(
-        "{label} none: {:?}, cones {}, peak sideslip {passive_slip:.1} deg",
+        "{label} none: {:?}, course completed {}, cones {}, peak sideslip {passive_slip:.1} deg",
         passive.ending,
+        metric(&passive.report, "course completed"),
         metric(&passive.report, "cones hit")
     );
     for c in ACTIVE {
         let r = run(&v, &*m, c);
         let slip = peak_abs(&r, "sideslip_rad").to_degrees();
         eprintln!(
-            "{label} {c}: {:?}, cones {}, peak sideslip {slip:.1} deg",
+            "{label} {c}: {:?}, course completed {}, cones {}, peak sideslip {slip:.1} deg, \
+             speed at the last gate {:.1} km/h",
             r.ending,
-            metric(&r.report, "cones hit")
+            metric(&r.report, "course completed"),
+            metric(&r.report, "cones hit"),
+            r.report
+                .metrics
+                .iter()
+                .find(|m| m.name == "speed at the last gate")
+                .map_or(f64::NAN, |m| m.value)
         );
         assert_ne!(r.ending, Ending::Spun, "{label} {c}");
         assert!(
@@ -53,7 +61,12 @@ fn check(
             "{label} {c}: {slip} vs {passive_slip}"
         );
         if stays_on_course {
-            assert_eq!(r.ending, Ending::Completed, "{label} {c}");
+            assert_eq!(
+                metric(&r.report, "course completed"),
+                1.0,
+                "{label} {c}: {:?}",
+                r.ending
+            );
         }
         if fewer_cones {
             let cones = metric(&r.report, "cones hit");

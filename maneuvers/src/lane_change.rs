@@ -63,8 +63,10 @@
 //!
 //! # Episode end
 //!
-//! - Completed: the duration ran out (default: the time to cover run-in, course and
-//!   [`LaneChangeSpec::run_out_m`] at the entry speed, +15 % when coasting).
+//! - Finished: the CG has covered the course and [`LaneChangeSpec::run_out_m`] after it.
+//! - Completed: the duration ran out first (default: twice the time to cover run-in,
+//!   course and run-out at the entry speed, +15 % when coasting; the margin lets a car that
+//!   a stability controller slows down finish the course).
 //! - Left the course (termination): the CG is more than [`LaneChangeSpec::leave_course_m`]
 //!   from the reference path.
 //! - Spun (termination, by the runner).
@@ -732,7 +734,7 @@ impl Maneuver for LaneChange {
                 Throttle::Held => 1.0,
                 Throttle::ReleasedAtEntry => 1.15,
             };
-            margin * distance / self.speed_mps.max(1.0)
+            2.0 * margin * distance / self.speed_mps.max(1.0)
         })
     }
 
@@ -760,7 +762,10 @@ impl Maneuver for LaneChange {
 
     fn check_end(&self, outputs: &VehicleOutputs) -> Option<Ending> {
         let off = self.layout.path.project(outputs.x_m, outputs.y_m).lateral_m;
-        (off.abs() > self.spec.leave_course_m).then_some(Ending::LeftCourse)
+        if off.abs() > self.spec.leave_course_m {
+            return Some(Ending::LeftCourse);
+        }
+        (outputs.x_m >= self.layout.end_x_m() + self.spec.run_out_m).then_some(Ending::Finished)
     }
 
     fn evaluate(&self, vehicle: &Vehicle, trace: &Trace, ending: Ending) -> Report {
@@ -785,7 +790,7 @@ impl Maneuver for LaneChange {
         let reached_end = x
             .last()
             .is_some_and(|x| x - 0.5 * geometry.body_length_m >= end_x);
-        let completed = reached_end && ending == Ending::Completed;
+        let completed = reached_end && matches!(ending, Ending::Completed | Ending::Finished);
         let lateral_error: Vec<f64> = x
             .iter()
             .zip(y)

@@ -140,7 +140,7 @@ fn passive_seed_car_passes_iso_3888_1_at_80_kmh() {
     assert_eq!(m.speed_mps(), 80.0 / 3.6);
     let r = run_passive(&car, &m);
     let text = summary(&r);
-    assert_eq!(r.ending, Ending::Completed, "{text}");
+    assert_eq!(r.ending, Ending::Finished, "{text}");
     assert_eq!(metric(&r.report, "cones hit"), 0.0, "{text}");
     assert_eq!(metric(&r.report, "course completed"), 1.0, "{text}");
     assert_eq!(r.report.passed(), Some(true), "{text}");
