@@ -85,7 +85,7 @@
 use yawlab_sim::signal::{interpolate, peak_abs};
 use yawlab_sim::{
     Cone, Controller, Course, Driver, Ending, Longitudinal, Maneuver, Metric, Path, PathFollower,
-    Report, RunSettings, Start, Trace,
+    PathHint, Report, RunSettings, Start, Trace,
 };
 use yawlab_vehicle::{Road, Vehicle, VehicleOutputs};
 
@@ -521,6 +521,8 @@ pub struct LaneChange {
     duration_s: Option<f64>,
     body_width_m: Option<f64>,
     layout: Layout,
+    /// Where `check_end` last found the car on the path.
+    check_hint: PathHint,
 }
 
 /// The ISO 3888-2 result: the highest entry speed with no cone hit, from runs at rising
@@ -595,6 +597,7 @@ impl LaneChange {
             duration_s: options.duration_s,
             body_width_m: None,
             layout,
+            check_hint: PathHint::default(),
             spec,
         }
     }
@@ -761,7 +764,12 @@ impl Maneuver for LaneChange {
     }
 
     fn check_end(&self, outputs: &VehicleOutputs) -> Option<Ending> {
-        let off = self.layout.path.project(outputs.x_m, outputs.y_m).lateral_m;
+        // Searched from the last call's segment; a stale hint (another run) only costs one
+        // whole-path search (see `Path::project_near`).
+        let off = self
+            .check_hint
+            .project(&self.layout.path, outputs.x_m, outputs.y_m)
+            .lateral_m;
         if off.abs() > self.spec.leave_course_m {
             return Some(Ending::LeftCourse);
         }

@@ -219,6 +219,8 @@ pub struct PathFollower {
     path: Path,
     car: CarFigures,
     pedals: Pedals,
+    /// Segment of the last projection, where the next one starts searching.
+    hint: usize,
     /// Shortest look-ahead distance, m.
     pub min_lookahead_m: f64,
     /// Look-ahead time, s (distance = time * speed).
@@ -233,6 +235,7 @@ impl PathFollower {
             path,
             car,
             pedals: Pedals::new(car, longitudinal),
+            hint: 0,
             min_lookahead_m: 4.0,
             preview_time_s: 0.8,
         }
@@ -245,13 +248,23 @@ impl PathFollower {
 
     /// Road-wheel angle the pure-pursuit law asks for at a state, rad.
     pub fn road_wheel_angle_rad(&self, state: &VehicleState) -> f64 {
+        let rear = self.rear_axle(state);
+        self.pursue(state, self.path.project(rear.0, rear.1))
+    }
+
+    /// The centre of the rear axle, world (x, y), m.
+    fn rear_axle(&self, state: &VehicleState) -> (f64, f64) {
         let (s, c) = state.yaw_rad.sin_cos();
-        let rear = (
+        (
             state.x_m - self.car.cg_to_rear_m * c,
             state.y_m - self.car.cg_to_rear_m * s,
-        );
+        )
+    }
+
+    /// The pure-pursuit road-wheel angle from the rear axle's projection on the path, rad.
+    fn pursue(&self, state: &VehicleState, here: crate::path::Projection) -> f64 {
+        let rear = self.rear_axle(state);
         let lookahead = (self.preview_time_s * state.vx_mps.abs()).max(self.min_lookahead_m);
-        let here = self.path.project(rear.0, rear.1);
         let target = self.path.point_at(here.station_m + lookahead);
         let (dx, dy) = (target.0 - rear.0, target.1 - rear.1);
         let distance = dx.hypot(dy).max(1e-6);
@@ -263,10 +276,16 @@ impl PathFollower {
 impl Driver for PathFollower {
     fn reset(&mut self) {
         self.pedals.reset();
+        self.hint = 0;
     }
 
     fn update(&mut self, state: &VehicleState, _outputs: &VehicleOutputs) -> DriverRequest {
-        let steering = (self.road_wheel_angle_rad(state) * self.car.steering_ratio).clamp(
+        // The same projection as `road_wheel_angle_rad`, searched from the last one's
+        // segment (O(1) per step).
+        let rear = self.rear_axle(state);
+        let here = self.path.project_near(rear.0, rear.1, self.hint);
+        self.hint = here.segment;
+        let steering = (self.pursue(state, here) * self.car.steering_ratio).clamp(
             -self.car.max_steering_wheel_rad,
             self.car.max_steering_wheel_rad,
         );

@@ -105,6 +105,7 @@ pub fn run(
 
     let mut state = vehicle.initial_state(start.speed_mps, start.x_m, start.y_m, start.yaw_rad);
     let mut sensors = settings.sensors.start();
+    let mut path_hint = 0;
     let mut telemetry = ControllerTelemetry::default();
     let mut input = VehicleInput::default();
     let mut command = ActuatorCommand::default();
@@ -158,10 +159,11 @@ pub fn run(
                 } else {
                     0.0
                 },
-                lateral_error_m: course
-                    .path
-                    .as_ref()
-                    .map_or(0.0, |p| p.project(state.x_m, state.y_m).lateral_m),
+                lateral_error_m: course.path.as_ref().map_or(0.0, |p| {
+                    let q = p.project_near(state.x_m, state.y_m, path_hint);
+                    path_hint = q.segment;
+                    q.lateral_m
+                }),
                 telemetry,
             };
             trace.push(&outputs, &input, &command, &extras);
