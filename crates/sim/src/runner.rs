@@ -146,13 +146,20 @@ pub fn run(
                 (request.brake_torque_nm[i] + command.brake_torque_delta_nm[i]).max(0.0)
             }),
         };
-        outputs = vehicle.outputs(&state, &input, &road);
+        // The signals at this sample's state, and (but after the last sample) the step to
+        // the next one, in one call: the step's first stage evaluates this state anyway.
+        let here = state;
+        outputs = if k < steps {
+            vehicle.step_with_outputs(&mut state, &input, &road, dt)
+        } else {
+            vehicle.outputs(&state, &input, &road)
+        };
         if k % settings.record_every.max(1) as u64 == 0 {
-            let mu = road.mu_at(state.x_m, state.y_m);
+            let mu = road.mu_at(here.x_m, here.y_m);
             let extras = SampleExtras {
-                yaw_rate_reference_radps: if state.vx_mps > 1.0 {
+                yaw_rate_reference_radps: if here.vx_mps > 1.0 {
                     single_track.yaw_rate_reference_radps(
-                        state.vx_mps,
+                        here.vx_mps,
                         outputs.road_wheel_angle_rad,
                         mu,
                     )
@@ -160,7 +167,7 @@ pub fn run(
                     0.0
                 },
                 lateral_error_m: course.path.as_ref().map_or(0.0, |p| {
-                    let q = p.project_near(state.x_m, state.y_m, path_hint);
+                    let q = p.project_near(here.x_m, here.y_m, path_hint);
                     path_hint = q.segment;
                     q.lateral_m
                 }),
@@ -168,18 +175,16 @@ pub fn run(
             };
             trace.push(&outputs, &input, &command, &extras);
         }
-        if state.sideslip_rad().abs() > settings.spin_sideslip_rad && state.speed_mps() > 1.0 {
+        if here.sideslip_rad().abs() > settings.spin_sideslip_rad && here.speed_mps() > 1.0 {
             ending = Ending::Spun;
+            state = here;
             break;
         }
         if let Some(e) = maneuver.check_end(&outputs) {
             ending = e;
+            state = here;
             break;
         }
-        if k == steps {
-            break;
-        }
-        vehicle.step(&mut state, &input, &road, dt);
     }
     let wall_s = wall.elapsed().as_secs_f64();
     if timing.calls > 0 {

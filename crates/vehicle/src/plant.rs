@@ -208,6 +208,41 @@ impl Vehicle {
     /// Advance `state` by one step of `dt_s` with the inputs held (RK4, then the brake lock
     /// and low-speed slip limits). Allocates nothing.
     pub fn step(&self, state: &mut VehicleState, input: &VehicleInput, road: &Road, dt_s: f64) {
+        self.step_inner(state, input, road, dt_s);
+    }
+
+    /// [`Vehicle::step`], returning the signals at the state it started from, exactly what
+    /// [`Vehicle::outputs`] gives there with the same inputs: the first RK4 stage evaluates
+    /// that state already, so a loop that wants both pays for one evaluation, not two.
+    /// Allocates nothing.
+    pub fn step_with_outputs(
+        &self,
+        state: &mut VehicleState,
+        input: &VehicleInput,
+        road: &Road,
+        dt_s: f64,
+    ) -> VehicleOutputs {
+        let lagless = self.params.powertrain.time_constant_s <= 0.0
+            || self.params.brakes.time_constant_s <= 0.0;
+        if lagless {
+            // The first stage then sees the commanded torques, not the state's.
+            let outputs = self.outputs(state, input, road);
+            self.step_inner(state, input, road, dt_s);
+            outputs
+        } else {
+            self.step_inner(state, input, road, dt_s)
+        }
+    }
+
+    /// The step; returns the first stage's outputs (at the state after the lagless actuators
+    /// took their commands).
+    fn step_inner(
+        &self,
+        state: &mut VehicleState,
+        input: &VehicleInput,
+        road: &Road,
+        dt_s: f64,
+    ) -> VehicleOutputs {
         let cmd = self.commands(input);
         let mut start = *state;
         // Actuators without lag follow their command at once.
@@ -277,6 +312,7 @@ impl Vehicle {
         }
         self.limit_slip_at_low_speed(&mut next);
         *state = next;
+        first.outputs
     }
 
     /// Advance many vehicles (same parameters and road) by one step each: `states[i]` with

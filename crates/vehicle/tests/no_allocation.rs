@@ -1,6 +1,7 @@
 //! The plant step allocates nothing: a counting global allocator sees no allocation while
 //! the presets are stepped through steering, driving, braking to a stop (brake lock and
-//! the low-speed slip limits), on a split-mu road with patches, and in a batch.
+//! the low-speed slip limits), on a split-mu road with patches, in a batch, and with
+//! `step_with_outputs`.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -56,6 +57,8 @@ fn stepping_does_not_allocate() {
             vehicle.step_batch(&mut states, &inputs, &road, 1e-3);
             let o = vehicle.outputs(&states[0], &inputs[0], &road);
             sum += o.ay_mps2 + o.wheels.fz_n[0];
+            let o = vehicle.step_with_outputs(&mut states[1], &inputs[1], &road, 1e-3);
+            sum += o.ax_mps2;
         }
         let after = ALLOCATIONS.load(Ordering::SeqCst);
         assert!(sum.is_finite());
