@@ -799,10 +799,11 @@ impl Maneuver for LaneChange {
             .last()
             .is_some_and(|x| x - 0.5 * geometry.body_length_m >= end_x);
         let completed = reached_end && matches!(ending, Ending::Completed | Ending::Finished);
+        let hint = PathHint::default();
         let lateral_error: Vec<f64> = x
             .iter()
             .zip(y)
-            .map(|(x, y)| layout.path.project(*x, *y).lateral_m)
+            .map(|(x, y)| hint.project(&layout.path, *x, *y).lateral_m)
             .collect();
         let speed = trace.channel("speed_mps");
         // Speed where the CG crosses a gate (x grows along the course, so x stands in for
