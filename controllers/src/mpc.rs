@@ -7,8 +7,8 @@
 //! control step about the current estimate, with affine axle lateral forces taken from the
 //! car's own Magic Formula tires: at the estimated slip angles
 //! `alpha_f0 = beta + l_f r / v_x - delta`, `alpha_r0 = beta - l_r r / v_x` and the estimated
-//! wheel loads, each axle's force
-//! is its two tires' `Fy` (pure slip, estimated friction) plus its local slope,
+//! wheel loads, each axle's force is its two tires' `Fy` (pure slip, estimated friction)
+//! plus its local slope,
 //! `Fy(alpha) = Fy0 + C' (alpha - alpha0)`, `C' = dFy/dalpha` by a central difference (never
 //! positive: a tire beyond its peak predicts no more force rather than a negative stiffness).
 //! So the MPC knows when the tires saturate: a saturated axle's slope is near zero.
@@ -51,6 +51,9 @@
 //! solver's own `time_limit` would count set-up and earlier solves, so the budget is
 //! deterministic instead: `max_iter` iterations. Solves longer than the control period are
 //! counted, not acted upon (acting on wall time would make runs irreproducible).
+//!
+//! While the yaw-rate error is inside the shared deadband and the sideslip within half its
+//! bound, no QP is solved and no yaw command given (counted as "calls inside the deadband").
 //!
 //! # Fallback
 //!

@@ -1,6 +1,6 @@
-//! The MPC's QP on the runs where it works hardest (sine with dwell 6.5 A, ISO 3888-1 at
-//! 80 km/h, split-mu braking) and where it should idle (lane change at 60 km/h, constant
-//! radius): clarabel returns `Solved` at every step it is asked (no fallback), the solution
+//! The MPC's QP on the runs where it works hardest (sine with dwell 6.5 A, also with the
+//! steering extrapolated over a 40-step horizon; ISO 3888-1 at 80 km/h, split-mu braking)
+//! and where it should idle (lane change at 60 km/h, constant radius): clarabel returns `Solved` at every step it is asked (no fallback), the solution
 //! lies within the per-wheel force limits it was given (actuators and friction) within the
 //! solver's tolerance, and the commands applied keep every actuator within its limit.
 
@@ -71,10 +71,10 @@ impl Controller for Checked {
     }
 }
 
-fn checked(car: &str) -> Checked {
+fn checked(car: &str, config: &str) -> Checked {
     let v = vehicle(car);
     let specs = yawlab_controllers::params("mpc").unwrap();
-    let p = Params::read("mpc", &specs, &toml::Table::new()).unwrap();
+    let p = Params::read("mpc", &specs, &config.parse().unwrap()).unwrap();
     let core = Core::new(Car::of(&v), &p);
     Checked {
         mpc: Mpc::new(core, &p, None).unwrap(),
@@ -88,11 +88,23 @@ fn checked(car: &str) -> Checked {
 
 #[test]
 fn every_qp_is_solved_and_every_command_is_within_its_limits() {
-    let runs: [(&str, &str, ManeuverOptions); 6] = [
-        ("seed_car", "sine_with_dwell", ManeuverOptions::default()),
-        ("sedan", "sine_with_dwell", ManeuverOptions::default()),
-        ("sedan", "lane_change", ManeuverOptions::default()),
-        ("ev_awd", "split_mu_braking", ManeuverOptions::default()),
+    let extrapolating = "steering = 'extrapolated'\nhorizon = 40\ninput_blocks = 8";
+    let runs: [(&str, &str, ManeuverOptions, &str); 7] = [
+        (
+            "seed_car",
+            "sine_with_dwell",
+            ManeuverOptions::default(),
+            "",
+        ),
+        ("sedan", "sine_with_dwell", ManeuverOptions::default(), ""),
+        (
+            "sedan",
+            "sine_with_dwell",
+            ManeuverOptions::default(),
+            extrapolating,
+        ),
+        ("sedan", "lane_change", ManeuverOptions::default(), ""),
+        ("ev_awd", "split_mu_braking", ManeuverOptions::default(), ""),
         (
             "ev_awd",
             "lane_change",
@@ -100,13 +112,20 @@ fn every_qp_is_solved_and_every_command_is_within_its_limits() {
                 speed_kmh: Some(60.0),
                 ..ManeuverOptions::default()
             },
+            "",
         ),
-        ("seed_car", "constant_radius", ManeuverOptions::default()),
+        (
+            "seed_car",
+            "constant_radius",
+            ManeuverOptions::default(),
+            "",
+        ),
     ];
-    for (car, name, options) in runs {
+    for (car, name, options, config) in runs {
         let v = vehicle(car);
         let m = maneuver(name, &v, options);
-        let mut c = checked(car);
+        let mut c = checked(car, config);
+        let name = format!("{name} [{}]", config.replace('\n', ", "));
         let r = yawlab_sim::run(&v, &*m, &mut c, &RunSettings::default());
         let solves = statistic(&r, "QP solves");
         let solved = statistic(&r, "QP solved");
