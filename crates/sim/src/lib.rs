@@ -27,7 +27,7 @@ pub use controller::{
 };
 pub use driver::{Driver, Longitudinal, OpenLoop, PathFollower, SpeedController};
 pub use maneuver::{Cone, Course, Ending, Maneuver, Metric, Report, Start};
-pub use path::{Path, PathHint, Projection};
+pub use path::{Path, PathHint, Projection, LOCAL_SEARCH_RADIUS_M, LOCAL_SEARCH_SLACK};
 pub use runner::{run, ControllerTiming, RunResult, RunSettings};
 pub use sensors::{SensorModel, SensorSpec};
 pub use trace::{

@@ -80,7 +80,7 @@ impl Path {
     /// Nearest point of the path to (x, y), searching outward from segment `hint` (the
     /// segment of the last projection): in O(1) per call while the point moves along the
     /// path. Each direction is walked while the distance falls and [`LOCAL_SEARCH_SLACK`]
-    /// segments beyond; when the nearest point found so is farther than
+    /// segments beyond; when the nearest point found so far is farther than
     /// [`LOCAL_SEARCH_RADIUS_M`] from (x, y) (the point jumped, or the hint is stale) the whole
     /// path is searched, as [`Path::project`] does. Near a path that does not come back
     /// within that radius of itself, the result is [`Path::project`]'s.
