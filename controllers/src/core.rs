@@ -4,6 +4,8 @@
 
 use yawlab_sim::{ControllerTelemetry, DriverRequest, Metric, Sensors};
 
+use yawlab_vehicle::bicycle::SingleTrack;
+
 use crate::allocation::{Actuators, Allocation, Allocator};
 use crate::car::Car;
 use crate::config::{ParamSpec, Params};
@@ -90,6 +92,43 @@ pub const COMMON_PARAMS: [ParamSpec; 11] = [
 /// s (the engine-torque reduction of an ESC is held, not switched on and off with every
 /// sample of the request).
 pub const DRIVE_CUT_HOLD_S: f64 = 0.5;
+
+/// The friction bound of the yaw-rate reference, `0.85 mu g / v_x`, rad/s, at forward speed
+/// `vx_mps` (m/s, > 0) on a road of friction `mu`.
+pub fn yaw_rate_bound_radps(vx_mps: f64, mu: f64) -> f64 {
+    yawlab_vehicle::bicycle::YAW_RATE_BOUND_FACTOR * mu.max(0.0) * yawlab_vehicle::GRAVITY_MPS2
+        / vx_mps
+}
+
+/// One step of the reference model (the discrete single-track model `ad`, `bd` with the
+/// road-wheel angle `delta_rad`) from `x = [v_y, r]`; beyond the yaw-rate bound both states
+/// are scaled back together, so the model stays a state it could be in (its sideslip does
+/// not wind up behind a clamped yaw rate).
+fn step_reference(
+    ad: &nalgebra::Matrix2<f64>,
+    bd: &nalgebra::Matrix2<f64>,
+    x: [f64; 2],
+    delta_rad: f64,
+    bound_radps: f64,
+) -> [f64; 2] {
+    let next =
+        ad * nalgebra::Vector2::new(x[0], x[1]) + bd * nalgebra::Vector2::new(delta_rad, 0.0);
+    let scale = if next[1].abs() > bound_radps {
+        bound_radps / next[1].abs()
+    } else {
+        1.0
+    };
+    [next[0] * scale, next[1] * scale]
+}
+
+/// The steady-state reference `(beta, r)` at `vx_mps` and `delta_rad`: the yaw rate bounded
+/// by `bound_radps`, the sideslip scaled like it.
+fn steady_reference(st: &SingleTrack, vx_mps: f64, delta_rad: f64, bound_radps: f64) -> (f64, f64) {
+    let r_ss = st.steady_state_yaw_rate_radps(vx_mps, delta_rad);
+    let r = r_ss.clamp(-bound_radps, bound_radps);
+    let scale = if r_ss.abs() > 1e-9 { r / r_ss } else { 1.0 };
+    (st.steady_state_sideslip_rad(vx_mps, delta_rad) * scale, r)
+}
 
 /// The yaw-rate reference and the sideslip bound at one instant.
 ///
@@ -225,21 +264,14 @@ impl Core {
         let vx = e.vx_mps.max(0.0);
         let yaw_rate = if self.reference_dynamics && vx > crate::estimator::MIN_SPEED_MPS {
             let (ad, bd) = st.discrete(vx, self.dt_s);
-            let x = nalgebra::Vector2::new(self.reference_state[0], self.reference_state[1]);
-            let u = nalgebra::Vector2::new(e.road_wheel_angle_rad, 0.0);
-            let next = ad * x + bd * u;
-            let bound = yawlab_vehicle::bicycle::YAW_RATE_BOUND_FACTOR
-                * e.mu.max(0.0)
-                * yawlab_vehicle::GRAVITY_MPS2
-                / vx;
-            // Beyond the bound both states are scaled back together, so the model stays a
-            // state it could be in (its sideslip does not wind up behind a clamped yaw rate).
-            let scale = if next[1].abs() > bound {
-                bound / next[1].abs()
-            } else {
-                1.0
-            };
-            self.reference_state = [next[0] * scale, next[1] * scale];
+            let bound = yaw_rate_bound_radps(vx, e.mu);
+            self.reference_state = step_reference(
+                &ad,
+                &bd,
+                self.reference_state,
+                e.road_wheel_angle_rad,
+                bound,
+            );
             self.reference_state[1]
         } else {
             self.reference_state = [0.0; 2];
@@ -276,30 +308,20 @@ impl Core {
         out.clear();
         let st = &self.car.single_track;
         let vx = e.vx_mps.max(crate::estimator::MIN_SPEED_MPS);
-        let bound_r = yawlab_vehicle::bicycle::YAW_RATE_BOUND_FACTOR
-            * e.mu.max(0.0)
-            * yawlab_vehicle::GRAVITY_MPS2
-            / vx;
+        let bound_r = yaw_rate_bound_radps(vx, e.mu);
         let bound_b = Car::sideslip_bound_rad(e.mu);
         let delta0 = e.road_wheel_angle_rad;
+        let delta = |k: usize| delta0 + rate_radps * self.dt_s * k as f64;
         if self.reference_dynamics {
             let (ad, bd) = st.discrete(vx, self.dt_s);
-            let mut x = nalgebra::Vector2::new(self.reference_state[0], self.reference_state[1]);
+            let mut x = self.reference_state;
             for k in 1..=n {
-                let u = nalgebra::Vector2::new(delta0 + rate_radps * self.dt_s * k as f64, 0.0);
-                x = ad * x + bd * u;
-                if x[1].abs() > bound_r {
-                    x *= bound_r / x[1].abs();
-                }
+                x = step_reference(&ad, &bd, x, delta(k), bound_r);
                 out.push(((x[0] / vx).clamp(-bound_b, bound_b), x[1]));
             }
         } else {
             for k in 1..=n {
-                let d = delta0 + rate_radps * self.dt_s * k as f64;
-                let r_ss = st.steady_state_yaw_rate_radps(vx, d);
-                let r = r_ss.clamp(-bound_r, bound_r);
-                let scale = if r_ss.abs() > 1e-9 { r / r_ss } else { 1.0 };
-                let b = st.steady_state_sideslip_rad(vx, d) * scale;
+                let (b, r) = steady_reference(st, vx, delta(k), bound_r);
                 out.push((b.clamp(-bound_b, bound_b), r));
             }
         }
@@ -314,13 +336,8 @@ impl Core {
         let b = if self.reference_dynamics {
             self.reference_state[0] / vx
         } else {
-            let r_ss = st.steady_state_yaw_rate_radps(vx, e.road_wheel_angle_rad);
-            let scale = if r_ss.abs() > 1e-9 {
-                (r.yaw_rate_radps / r_ss).clamp(0.0, 1.0)
-            } else {
-                1.0
-            };
-            st.steady_state_sideslip_rad(vx, e.road_wheel_angle_rad) * scale
+            let bound = yaw_rate_bound_radps(vx, e.mu);
+            steady_reference(st, vx, e.road_wheel_angle_rad, bound).0
         };
         b.clamp(-r.sideslip_bound_rad, r.sideslip_bound_rad)
     }

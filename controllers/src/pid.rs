@@ -168,14 +168,10 @@ impl PidGains {
             self.low_speed_mps,
             self.high_speed_mps.max(self.low_speed_mps),
         );
-        if v_mps <= lo || hi == lo {
-            if v_mps >= hi {
-                1.0
-            } else {
-                self.gain_at_low_speed
-            }
-        } else if v_mps >= hi {
+        if v_mps >= hi {
             1.0
+        } else if v_mps <= lo {
+            self.gain_at_low_speed
         } else {
             let t = (v_mps - lo) / (hi - lo);
             self.gain_at_low_speed + t * (1.0 - self.gain_at_low_speed)

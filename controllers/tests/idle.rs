@@ -6,29 +6,8 @@
 
 mod common;
 
-use common::{maneuver, peak_abs, run, vehicle, ACTIVE};
+use common::{brake_energy_j, integral, maneuver, peak_abs, run, vehicle, ACTIVE};
 use yawlab_maneuvers::ManeuverOptions;
-
-/// Sum over the samples from `from_s` of f(k) dt.
-fn integral(r: &yawlab_sim::RunResult, from_s: f64, f: impl Fn(usize) -> f64) -> f64 {
-    let t = r.trace.time();
-    (1..t.len())
-        .filter(|k| t[*k] >= from_s)
-        .map(|k| f(k) * (t[k] - t[k - 1]))
-        .sum()
-}
-
-/// Brake energy from `from_s`, J.
-fn brake_energy_from(r: &yawlab_sim::RunResult, from_s: f64) -> f64 {
-    ["fl", "fr", "rl", "rr"]
-        .iter()
-        .map(|w| {
-            let torque = r.trace.channel(&format!("brake_torque_{w}_nm"));
-            let speed = r.trace.channel(&format!("wheel_speed_{w}_radps"));
-            integral(r, from_s, |k| (torque[k] * speed[k]).abs())
-        })
-        .sum()
-}
 
 /// `from_s`: the window starts there (the constant-radius run starts straight with the
 /// circle's steering already applied; its first seconds are a transient the controller
@@ -37,14 +16,14 @@ fn check(car: &str, name: &str, options: ManeuverOptions, from_s: f64) {
     let v = vehicle(car);
     let m = maneuver(name, &v, options);
     let passive = run(&v, &*m, "none");
-    let passive_energy = brake_energy_from(&passive, from_s);
+    let passive_energy = brake_energy_j(&passive, from_s);
     let kinetic = 0.5 * v.params().mass.mass_kg * m.start().speed_mps.powi(2);
     for c in ACTIVE {
         let r = run(&v, &*m, c);
         let applied = r.trace.channel("yaw_moment_applied_nm");
         let span = r.simulated_s - from_s;
         let moment = integral(&r, from_s, |k| applied[k].abs()) / span;
-        let added = brake_energy_from(&r, from_s) - passive_energy;
+        let added = brake_energy_j(&r, from_s) - passive_energy;
         let peak_decel = peak_abs(&r, "deceleration_request_mps2");
         let t = r.trace.time();
         let ydiff = r

@@ -88,25 +88,26 @@ pub fn statistic(result: &RunResult, name: &str) -> f64 {
         .value
 }
 
-/// Energy the brakes dissipated over the run, J: the integral of |brake torque x wheel
-/// speed| over the four wheels.
-pub fn brake_energy_j(result: &RunResult) -> f64 {
-    let t = result.trace.time();
-    let mut energy = 0.0;
-    for w in ["fl", "fr", "rl", "rr"] {
-        let torque = result.trace.channel(&format!("brake_torque_{w}_nm"));
-        let speed = result.trace.channel(&format!("wheel_speed_{w}_radps"));
-        for k in 1..t.len() {
-            energy += (torque[k] * speed[k]).abs() * (t[k] - t[k - 1]);
-        }
-    }
-    energy
+/// Sum over the samples from `from_s` (s) of f(k) dt.
+pub fn integral(r: &RunResult, from_s: f64, f: impl Fn(usize) -> f64) -> f64 {
+    let t = r.trace.time();
+    (1..t.len())
+        .filter(|k| t[*k] >= from_s)
+        .map(|k| f(k) * (t[k] - t[k - 1]))
+        .sum()
 }
 
-/// Mean |x| of a channel.
-pub fn mean_abs(result: &RunResult, channel: &str) -> f64 {
-    let c = result.trace.channel(channel);
-    c.iter().map(|v| v.abs()).sum::<f64>() / c.len().max(1) as f64
+/// Energy the brakes dissipated from `from_s` (s) on, J: the integral of |brake torque x
+/// wheel speed| over the four wheels.
+pub fn brake_energy_j(r: &RunResult, from_s: f64) -> f64 {
+    ["fl", "fr", "rl", "rr"]
+        .iter()
+        .map(|w| {
+            let torque = r.trace.channel(&format!("brake_torque_{w}_nm"));
+            let speed = r.trace.channel(&format!("wheel_speed_{w}_radps"));
+            integral(r, from_s, |k| (torque[k] * speed[k]).abs())
+        })
+        .sum()
 }
 
 /// Largest |x| of a channel.

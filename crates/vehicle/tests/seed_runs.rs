@@ -123,6 +123,32 @@ fn assert_straight(label: &str, s: &VehicleState) {
     );
 }
 
+/// A left turn on the estimated radius `r_est` (m) within 3 %, and a path that agrees with
+/// it: from 2 s on (after the start below VXLOW, where the tires act as carcass springs and
+/// the yaw moment turns the car by 0.3 mrad in place) the heading grows by distance / R.
+fn assert_left_turn(label: &str, early: &VehicleState, turn: &VehicleState, r_est: f64) {
+    let r_meas = turn.vx_mps / turn.yaw_rate_radps;
+    eprintln!(
+        "{label}: x {:.3} m, y {:.4} m, yaw {:.5} rad, radius {r_meas:.1} m, estimate {r_est:.1} m ({:+.2} %)",
+        turn.x_m, turn.y_m, turn.yaw_rad, 100.0 * (r_meas / r_est - 1.0)
+    );
+    assert!(turn.y_m > 0.1 && turn.yaw_rad > 0.0 && turn.yaw_rate_radps > 0.0);
+    assert!(
+        (r_meas / r_est - 1.0).abs() < 0.03,
+        "{label}: radius {r_meas:.1} m vs {r_est:.1} m"
+    );
+    let turned = turn.yaw_rad - early.yaw_rad;
+    let arc = (turn.x_m - early.x_m) / r_est;
+    eprintln!(
+        "{label}: heading gained from 2 to 10 s {turned:.5} rad, distance / R {arc:.5} rad ({:+.2} %)",
+        100.0 * (turned / arc - 1.0)
+    );
+    assert!(
+        (turned / arc - 1.0).abs() < 0.03,
+        "{label}: heading change {turned} rad vs {arc} rad"
+    );
+}
+
 #[test]
 fn unequal_rear_torques_curve_toward_the_side_with_less_torque() {
     let vehicle = load_vehicle("seed_car").unwrap();
@@ -130,28 +156,12 @@ fn unequal_rear_torques_curve_toward_the_side_with_less_torque() {
 
     // More torque on the right: the car turns left (y > 0, yaw rate > 0).
     let (early, left_turn) = drive(&vehicle, 50.0, 150.0);
-    let (r_meas, r_est) = (radius(&left_turn), radius_estimate(&vehicle, 50.0, 150.0));
-    eprintln!(
-        "50 / 150 N*m: x {:.3} m, y {:.4} m, yaw {:.5} rad, radius {r_meas:.1} m, estimate {r_est:.1} m ({:+.2} %)",
-        left_turn.x_m, left_turn.y_m, left_turn.yaw_rad, 100.0 * (r_meas / r_est - 1.0)
-    );
-    assert!(left_turn.y_m > 0.1 && left_turn.yaw_rad > 0.0 && left_turn.yaw_rate_radps > 0.0);
-    assert!(
-        (r_meas / r_est - 1.0).abs() < 0.03,
-        "radius {r_meas:.1} m vs {r_est:.1} m"
-    );
-    // The path agrees with the radius: from 2 s on (after the start below VXLOW, where the
-    // tires act as carcass springs and the yaw moment turns the car by 0.3 mrad in place)
-    // the heading grows by distance / R.
-    let turned = left_turn.yaw_rad - early.yaw_rad;
-    let arc = (left_turn.x_m - early.x_m) / r_est;
-    eprintln!(
-        "heading gained from 2 to 10 s {turned:.5} rad, distance / R {arc:.5} rad ({:+.2} %)",
-        100.0 * (turned / arc - 1.0)
-    );
-    assert!(
-        (turned / arc - 1.0).abs() < 0.03,
-        "heading change {turned} rad vs {arc} rad"
+    let r_meas = radius(&left_turn);
+    assert_left_turn(
+        "50 / 150 N*m",
+        &early,
+        &left_turn,
+        radius_estimate(&vehicle, 50.0, 150.0),
     );
 
     // More torque on the left: the mirror image.
@@ -191,28 +201,11 @@ fn ev_awd_unequal_left_right_torques_curve_toward_the_side_with_less_torque() {
     // More torque on the right wheels, front and rear: the car turns left.
     let more_right = [50.0, 150.0, 50.0, 150.0];
     let (early, left_turn) = drive_wheels(&vehicle, more_right);
-    let (r_meas, r_est) = (
-        radius(&left_turn),
+    assert_left_turn(
+        "ev_awd 50 / 150 N*m per axle",
+        &early,
+        &left_turn,
         radius_estimate_wheels(&vehicle, more_right),
-    );
-    eprintln!(
-        "ev_awd 50 / 150 N*m per axle: x {:.3} m, y {:.4} m, yaw {:.5} rad, radius {r_meas:.1} m, estimate {r_est:.1} m ({:+.2} %)",
-        left_turn.x_m, left_turn.y_m, left_turn.yaw_rad, 100.0 * (r_meas / r_est - 1.0)
-    );
-    assert!(left_turn.y_m > 0.1 && left_turn.yaw_rad > 0.0 && left_turn.yaw_rate_radps > 0.0);
-    assert!(
-        (r_meas / r_est - 1.0).abs() < 0.03,
-        "radius {r_meas:.1} m vs {r_est:.1} m"
-    );
-    let turned = left_turn.yaw_rad - early.yaw_rad;
-    let arc = (left_turn.x_m - early.x_m) / r_est;
-    eprintln!(
-        "heading gained from 2 to 10 s {turned:.5} rad, distance / R {arc:.5} rad ({:+.2} %)",
-        100.0 * (turned / arc - 1.0)
-    );
-    assert!(
-        (turned / arc - 1.0).abs() < 0.03,
-        "heading change {turned} rad vs {arc} rad"
     );
 
     // More torque on the left wheels: the mirror image.
