@@ -102,6 +102,19 @@ impl Curve {
     }
 }
 
+/// Below this load, kN (1 % of the 4000 N nominal load a PAC89 file is reported at), the
+/// load-independent vertical shifts a13 and c17 fade linearly to zero: a tire with no load
+/// makes no force, and a constant offset would otherwise exceed the friction the load
+/// carries (seen by the property tests at loads of a few newtons). Above it the formulas are
+/// the published ones, unchanged.
+pub const LOW_LOAD_KN: f64 = 0.04;
+
+/// The fade of the load-independent shifts at load `fz` (kN): `min(1, fz / LOW_LOAD_KN)`.
+#[inline]
+fn low_load(fz: f64) -> f64 {
+    (fz / LOW_LOAD_KN).min(1.0)
+}
+
 /// `BCD / (C D)`, 0 where C D is 0 (then the curve is flat: D = 0 gives no force anyway).
 #[inline]
 fn stiffness_factor(bcd: f64, c: f64, d: f64) -> f64 {
@@ -227,6 +240,7 @@ impl Pac89 {
     }
 
     /// Lateral force curve at load `fz` (kN), camber `g` (deg), friction `mu`, fade `fade`.
+    /// The load-independent vertical shift (a13) fades out below [`LOW_LOAD_KN`].
     #[inline]
     fn lateral(&self, fz: f64, g: f64, mu: f64, fade: f64) -> Curve {
         let a = &self.a;
@@ -239,7 +253,7 @@ impl Pac89 {
             d,
             e: a[6] * fz + a[7],
             sh: fade * (a[8] * g + a[9] * fz + a[10]),
-            sv: fade * mu * (a[11] * fz * g + a[12] * fz + a[13]),
+            sv: fade * mu * (a[11] * fz * g + a[12] * fz + a[13] * low_load(fz)),
         }
     }
 
@@ -261,6 +275,7 @@ impl Pac89 {
     }
 
     /// Aligning moment curve at load `fz` (kN), camber `g` (deg), friction `mu`, fade `fade`.
+    /// The load-independent vertical shift (c17) fades out below [`LOW_LOAD_KN`].
     #[inline]
     fn aligning(&self, fz: f64, g: f64, mu: f64, fade: f64) -> Curve {
         let k = &self.c;
@@ -273,7 +288,9 @@ impl Pac89 {
             d,
             e: (k[7] * fz * fz + k[8] * fz + k[9]) * (1.0 - k[10] * g.abs()),
             sh: fade * (k[11] * g + k[12] * fz + k[13]),
-            sv: fade * mu * ((k[14] * fz * fz + k[15] * fz) * g + k[16] * fz + k[17]),
+            sv: fade
+                * mu
+                * ((k[14] * fz * fz + k[15] * fz) * g + k[16] * fz + k[17] * low_load(fz)),
         }
     }
 

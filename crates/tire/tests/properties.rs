@@ -111,22 +111,30 @@ proptest! {
     #[test]
     fn continuous_across_zero_slip(p in point()) {
         // Step 2e-7 across zero of one slip, the other held: the change is at most the
-        // slip stiffness times the step (twice, for margin), plus rounding.
+        // slip stiffness times the step (twice, for margin), plus rounding, or, where the
+        // force is steeper than that (in combined slip the other slip's vertical shift, e.g.
+        // MF 6.1's SVyk, can make dFy/dkappa several times the slip stiffnesses), no more
+        // than the change over ten times the step scales down to (a jump would not scale).
         let h = 1e-7;
         for (name, tire) in TIRES.iter() {
             let i = p.input(tire);
             let k = tire.slip_stiffness(i.fz_n.max(1.0));
+            let rounding = 1e-6 * i.fz_n.max(1.0);
             let stiff = 2.0 * k.longitudinal_n.abs().max(k.cornering_n_per_rad.abs()) * 2.0 * h
-                + 1e-6 * i.fz_n.max(1.0);
+                + rounding;
             for mode in [SlipMode::Pure, SlipMode::Combined] {
-                let a = tire.evaluate(&TireInput { kappa: -h, ..i }, mode);
-                let b = tire.evaluate(&TireInput { kappa: h, ..i }, mode);
-                prop_assert!((a.fx_n - b.fx_n).abs() <= stiff, "{name} {mode:?} {p:?}: {a:?} {b:?}");
-                prop_assert!((a.fy_n - b.fy_n).abs() <= stiff, "{name} {mode:?} {p:?}: {a:?} {b:?}");
-                let a = tire.evaluate(&TireInput { alpha_rad: -h, ..i }, mode);
-                let b = tire.evaluate(&TireInput { alpha_rad: h, ..i }, mode);
-                prop_assert!((a.fx_n - b.fx_n).abs() <= stiff, "{name} {mode:?} {p:?}: {a:?} {b:?}");
-                prop_assert!((a.fy_n - b.fy_n).abs() <= stiff, "{name} {mode:?} {p:?}: {a:?} {b:?}");
+                let at = |kappa: f64, alpha: f64| {
+                    tire.evaluate(&TireInput { kappa, alpha_rad: alpha, ..i }, mode)
+                };
+                for (a, b, a10, b10) in [
+                    (at(-h, i.alpha_rad), at(h, i.alpha_rad), at(-10.0 * h, i.alpha_rad), at(10.0 * h, i.alpha_rad)),
+                    (at(i.kappa, -h), at(i.kappa, h), at(i.kappa, -10.0 * h), at(i.kappa, 10.0 * h)),
+                ] {
+                    let fx_bound = stiff.max(0.2 * (a10.fx_n - b10.fx_n).abs() + rounding);
+                    let fy_bound = stiff.max(0.2 * (a10.fy_n - b10.fy_n).abs() + rounding);
+                    prop_assert!((a.fx_n - b.fx_n).abs() <= fx_bound, "{name} {mode:?} {p:?}: {a:?} {b:?}");
+                    prop_assert!((a.fy_n - b.fy_n).abs() <= fy_bound, "{name} {mode:?} {p:?}: {a:?} {b:?}");
+                }
             }
         }
     }
@@ -145,4 +153,50 @@ proptest! {
             prop_assert!((a.my_nm - b.my_nm).abs() <= tol, "{name} {p:?}: {a:?} {b:?}");
         }
     }
+}
+
+/// The points the property tests once found (kept so they are checked on every run, not
+/// only when the random search meets them again): PAC89 at a load of a few newtons on a
+/// low-friction road (its load-independent shift a13 exceeded the friction bound), and MF 6.1
+/// in combined slip at 7 deg camber, where Fy is steep in kappa through SVyk.
+#[test]
+fn points_the_property_tests_found() {
+    let find = |file: &str| {
+        &TIRES
+            .iter()
+            .find(|(n, _)| n == file)
+            .unwrap_or_else(|| panic!("{file}"))
+            .1
+    };
+    let pac89 = find("seed_car_pac89.tir");
+    let p = Point {
+        load: 0.00014398746156957546,
+        kappa: 0.0,
+        alpha: 0.0,
+        gamma: 0.0,
+        vx: 41.84790121192843,
+        mu: 0.1,
+    };
+    let i = p.input(pac89);
+    for f in both_modes(pac89, &i) {
+        let bound = 2.5 * p.mu * i.fz_n + 1e-9;
+        assert!(f.fx_n.abs() <= bound && f.fy_n.abs() <= bound, "{f:?}");
+    }
+    let mf61 = find("MagicFormula61_Paramerters.tir");
+    let i = Point {
+        load: 2.7753788063932228,
+        kappa: 0.0,
+        alpha: 0.0,
+        gamma: 0.1214053836081397,
+        vx: 39.620535110286546,
+        mu: 1.0609441017088022,
+    }
+    .input(mf61);
+    let fy = |kappa: f64| {
+        mf61.evaluate(&TireInput { kappa, ..i }, SlipMode::Combined)
+            .fy_n
+    };
+    // Linear across zero: the change over 2e-7 is a tenth of the change over 2e-6.
+    let (small, large) = (fy(1e-7) - fy(-1e-7), fy(1e-6) - fy(-1e-6));
+    assert!((small / large - 0.1).abs() < 1e-3, "{small} {large}");
 }
