@@ -142,11 +142,11 @@ impl Butterworth {
         let tail = 2.0 * last - x[n - 1 - reflect];
         let pad = reflect + hold;
         let mut padded = Vec::with_capacity(n + 2 * pad);
-        padded.extend(std::iter::repeat(head).take(hold));
+        padded.extend(std::iter::repeat_n(head, hold));
         padded.extend((1..=reflect).rev().map(|i| 2.0 * first - x[i]));
         padded.extend_from_slice(x);
         padded.extend((1..=reflect).map(|i| 2.0 * last - x[n - 1 - i]));
-        padded.extend(std::iter::repeat(tail).take(hold));
+        padded.extend(std::iter::repeat_n(tail, hold));
         let mut y = self.filter(&padded);
         y.reverse();
         let mut y = self.filter(&y);

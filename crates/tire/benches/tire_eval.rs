@@ -7,7 +7,7 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use yawlab_tire::{SlipMode, Tire, TireInput, TireModel};
+use yawlab_tire::{elementary, SlipMode, Tire, TireInput, TireModel};
 
 const FILES: [&str; 6] = [
     "seed_car_pac89.tir",
@@ -44,6 +44,30 @@ fn bench(c: &mut Criterion) {
             let (bb, cc, dd, ee) = black_box((10.0, 1.6, 4000.0, 0.3));
             let bx = bb * xs[k];
             black_box(dd * (cc * (bx - ee * (bx - bx.atan())).atan()).sin())
+        })
+    });
+    // 24 curves (four wheels, six curves each: a PAC89 combined-slip evaluation) one after
+    // another with libm, and as lanes ([`elementary::magic_sine`]).
+    let lanes: Vec<[f64; 24]> = (0..64)
+        .map(|k| std::array::from_fn(|l| xs[(k + l) & 63]))
+        .collect();
+    let mut k = 0usize;
+    group.bench_function("24 curves: libm, one after another", |b| {
+        b.iter(|| {
+            k = (k + 1) & 63;
+            let (bb, cc, dd, ee) = black_box((10.0, 1.6, 4000.0, 0.3));
+            black_box(lanes[k].map(|x| {
+                let bx = bb * x;
+                dd * (cc * (bx - ee * (bx - bx.atan())).atan()).sin()
+            }))
+        })
+    });
+    let mut k = 0usize;
+    group.bench_function("24 curves: lanes", |b| {
+        b.iter(|| {
+            k = (k + 1) & 63;
+            let (bb, cc, dd, ee) = black_box(([10.0; 24], [1.6; 24], [4000.0; 24], [0.3; 24]));
+            black_box(elementary::magic_sine(&dd, &cc, &bb, &ee, &lanes[k]))
         })
     });
     for file in FILES {

@@ -7,6 +7,7 @@
 //! - [`slip`]: slip kinematics (seed eqs. 3-4) and the low-speed fade.
 //! - [`transient`]: first-order relaxation of the slips.
 //! - [`combined`]: the friction-ellipse combination (seed eq. 5).
+//! - [`elementary`]: `atan`, `sin`, `cos`, `tan` for the inner loop (libm to a few 1e-16).
 //!
 //! Axes ISO-W (x forward, y left, z up at the contact point), SI units, angles in radians.
 //! Turn slip (MF 6.x TURNSLIP_COEFFICIENTS) is not modelled yet: those coefficients are
@@ -17,6 +18,7 @@
 #![allow(clippy::result_large_err)]
 
 pub mod combined;
+pub mod elementary;
 mod error;
 pub mod mf;
 mod model;

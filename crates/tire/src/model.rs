@@ -87,6 +87,16 @@ pub struct TireForces {
 }
 
 impl TireForces {
+    /// All zero.
+    pub const ZERO: Self = Self {
+        fx_n: 0.0,
+        fy_n: 0.0,
+        fz_n: 0.0,
+        mx_nm: 0.0,
+        my_nm: 0.0,
+        mz_nm: 0.0,
+    };
+
     /// The same forces seen on the other side of the vehicle (y mirrored): Fy, Mx and Mz
     /// change sign.
     pub fn mirrored(&self) -> Self {

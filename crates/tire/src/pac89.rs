@@ -41,6 +41,8 @@
 //! `Fz / FZMAX`, so a spurious load peak cannot turn `a1 Fz + a2` negative.
 
 use crate::combined::{friction_ellipse, PureSlipForces};
+use crate::elementary;
+use crate::mf::sin_2atan;
 use crate::model::{
     PeakFriction, RelaxationLengths, Side, SlipMode, SlipStiffness, TireDescription, TireForces,
     TireInput, TireModel,
@@ -99,6 +101,68 @@ impl Curve {
     fn at(&self, slip: f64) -> f64 {
         let bx = self.b * (slip + self.sh);
         self.d * (self.c * (bx - self.e * (bx - bx.atan())).atan()).sin() + self.sv
+    }
+}
+
+/// Curves an evaluation needs: Fx0, Fy0, Mz0 at the slips, and the three at zero slip (the
+/// residuals the friction ellipse keeps).
+const CURVES: usize = 6;
+
+/// An evaluation before its curves are evaluated.
+enum Prepared {
+    /// No load or no friction: the result needs no curve.
+    Done(TireForces),
+    /// The curves and what the result needs besides them.
+    Curves(CurveSet),
+}
+
+/// The three curves of an evaluation, at its load, camber and friction.
+struct CurveSet {
+    /// Longitudinal, lateral, aligning (formula units and axes).
+    curves: [Curve; 3],
+    /// Longitudinal slip, %, and slip angle, deg.
+    slips: [f64; 2],
+    /// The load the coefficients were evaluated at, N.
+    fz_eval_n: f64,
+    /// Rolling resistance moment, N*m.
+    my_nm: f64,
+}
+
+impl CurveSet {
+    /// Each curve value the evaluation needs: the curve and the slip it is evaluated at
+    /// (Fx0, Fy0, Mz0, then the three at zero slip).
+    #[inline]
+    fn lanes(&self) -> [(Curve, f64); CURVES] {
+        let [lon, lat, ali] = self.curves;
+        let [kappa_pct, alpha_deg] = self.slips;
+        [
+            (lon, kappa_pct),
+            (lat, alpha_deg),
+            (ali, alpha_deg),
+            (lon, 0.0),
+            (lat, 0.0),
+            (ali, 0.0),
+        ]
+    }
+
+    /// The curve values, one after another.
+    #[inline]
+    fn curve_values(&self) -> [f64; CURVES] {
+        self.lanes().map(|(curve, slip)| curve.at(slip))
+    }
+
+    /// Only the three pure-slip values (the zero-slip ones are not used in pure slip).
+    #[inline]
+    fn curve_values_pure(&self) -> [f64; CURVES] {
+        let l = self.lanes();
+        [
+            l[0].0.at(l[0].1),
+            l[1].0.at(l[1].1),
+            l[2].0.at(l[2].1),
+            0.0,
+            0.0,
+            0.0,
+        ]
     }
 }
 
@@ -246,7 +310,8 @@ impl Pac89 {
         let a = &self.a;
         let c = a[0];
         let d = mu * (a[1] * fz + a[2]) * fz;
-        let bcd = a[3] * (2.0 * (fz / a[4]).atan()).sin() * (1.0 - a[5] * g.abs());
+        // sin(2 atan(x)) = 2 x / (1 + x^2), without the two transcendental calls.
+        let bcd = a[3] * sin_2atan(fz / a[4]) * (1.0 - a[5] * g.abs());
         Curve {
             b: stiffness_factor(bcd, c, d),
             c,
@@ -296,67 +361,149 @@ impl Pac89 {
 
     /// Evaluation on the measured side (no mirroring).
     fn evaluate_measured(&self, input: &TireInput, mode: SlipMode) -> TireForces {
+        match self.prepare(input) {
+            Prepared::Done(forces) => forces,
+            Prepared::Curves(p) => {
+                let values = match mode {
+                    SlipMode::Pure => p.curve_values_pure(),
+                    SlipMode::Combined => p.curve_values(),
+                };
+                self.finish(&p, &values, input, mode)
+            }
+        }
+    }
+
+    /// The curves of an evaluation on the measured side, or its result when it needs none
+    /// (no load, no friction).
+    #[inline]
+    fn prepare(&self, input: &TireInput) -> Prepared {
         let fz_n = input.fz_n;
         if fz_n.is_nan() || fz_n <= 0.0 {
-            return TireForces::default();
+            return Prepared::Done(TireForces::default());
         }
         let roll = rolling_direction(input.vx_mps, self.vx_low_mps);
         let my_nm = -self.rolling_resistance * fz_n * self.unloaded_radius_m * roll;
         let mu = input.mu;
         if mu.is_nan() || mu <= 0.0 {
-            return TireForces {
+            return Prepared::Done(TireForces {
                 fz_n,
                 my_nm,
                 ..TireForces::default()
-            };
+            });
         }
         // Coefficients at min(Fz, FZMAX), forces scaled beyond it (see module doc).
         let fz_eval_n = fz_n.min(self.max_load_n);
-        let load_scale = fz_n / fz_eval_n;
         let fz = fz_eval_n / 1000.0;
         let g = input.gamma_rad * DEG_PER_RAD;
         let fade = low_speed_factor(input.vx_mps, self.vx_low_mps);
-        let lat = self.lateral(fz, g, mu, fade);
-        let lon = self.longitudinal(fz, mu, fade);
-        let ali = self.aligning(fz, g, mu, fade);
+        Prepared::Curves(CurveSet {
+            curves: [
+                self.longitudinal(fz, mu, fade),
+                self.lateral(fz, g, mu, fade),
+                self.aligning(fz, g, mu, fade),
+            ],
+            slips: [input.kappa * 100.0, input.alpha_rad * DEG_PER_RAD],
+            fz_eval_n,
+            my_nm,
+        })
+    }
 
-        let alpha_deg = input.alpha_rad * DEG_PER_RAD;
-        let kappa_pct = input.kappa * 100.0;
+    /// The forces from the curves' values ([`CurveSet::curve_values`]).
+    #[inline]
+    fn finish(
+        &self,
+        p: &CurveSet,
+        values: &[f64; CURVES],
+        input: &TireInput,
+        mode: SlipMode,
+    ) -> TireForces {
+        let [lon, lat, _] = &p.curves;
+        let [fx0, fy, mz, fx_zero, fy_zero, mz_zero] = *values;
         // Modified SAE -> ISO-W: Fy and Mz change sign (module doc).
-        let fx0 = lon.at(kappa_pct);
-        let fy0 = -lat.at(alpha_deg);
-        let mz0 = -ali.at(alpha_deg);
+        let (fy0, mz0) = (-fy, -mz);
         let (fx, fy, mz, mx) = match mode {
             SlipMode::Pure => (fx0, fy0, mz0, 0.0),
             SlipMode::Combined => {
                 let pure = PureSlipForces {
                     fx0_n: fx0,
                     fy0_n: fy0,
-                    fx0_at_zero_n: lon.at(0.0),
-                    fy0_at_zero_n: -lat.at(0.0),
+                    fx0_at_zero_n: fx_zero,
+                    fy0_at_zero_n: -fy_zero,
                     peak_x_n: lon.d.abs(),
                     peak_y_n: lat.d.abs(),
                 };
                 let comb = friction_ellipse(input.kappa, input.alpha_rad.tan(), &pure);
-                let mz_zero = -ali.at(0.0);
+                let mz_zero = -mz_zero;
                 let mut mz = mz_zero + comb.factor_y * (mz0 - mz_zero);
                 let mut mx = 0.0;
                 if let Some(k) = self.lateral_stiffness_n_per_m {
                     let deflection_m = comb.fy_n / k;
                     mz -= comb.fx_n * deflection_m;
-                    mx = fz_eval_n * deflection_m;
+                    mx = p.fz_eval_n * deflection_m;
                 }
                 (comb.fx_n, comb.fy_n, mz, mx)
             }
         };
+        let load_scale = input.fz_n / p.fz_eval_n;
         TireForces {
             fx_n: fx * load_scale,
             fy_n: fy * load_scale,
-            fz_n,
+            fz_n: input.fz_n,
             mx_nm: mx * load_scale,
-            my_nm,
+            my_nm: p.my_nm,
             mz_nm: mz * load_scale,
         }
+    }
+
+    /// Evaluate four tires at once (the four wheels of a car), their curves as the lanes of
+    /// [`elementary::magic_sine`]: the same forces as four [`TireModel::evaluate`] calls, to
+    /// the few 1e-16 relative the lane functions differ from libm.
+    pub fn evaluate_four(
+        tires: [&Pac89; 4],
+        inputs: &[TireInput; 4],
+        mode: SlipMode,
+    ) -> [TireForces; 4] {
+        let mut measured = *inputs;
+        let mut prepared = [const { Prepared::Done(TireForces::ZERO) }; 4];
+        // Lane w * CURVES + j: curve j of wheel w (a wheel with no curves: a flat zero curve).
+        let mut d = [0.0; 4 * CURVES];
+        let mut c = [0.0; 4 * CURVES];
+        let mut b = [0.0; 4 * CURVES];
+        let mut e = [0.0; 4 * CURVES];
+        let mut x = [0.0; 4 * CURVES];
+        let mut sv = [0.0; 4 * CURVES];
+        for w in 0..4 {
+            if tires[w].mirrored() {
+                measured[w] = inputs[w].mirrored();
+            }
+            prepared[w] = tires[w].prepare(&measured[w]);
+            if let Prepared::Curves(p) = &prepared[w] {
+                for (j, (curve, slip)) in p.lanes().into_iter().enumerate() {
+                    let l = w * CURVES + j;
+                    (d[l], c[l], b[l], e[l], sv[l]) =
+                        (curve.d, curve.c, curve.b, curve.e, curve.sv);
+                    x[l] = slip + curve.sh;
+                }
+            }
+        }
+        let y = elementary::magic_sine(&d, &c, &b, &e, &x);
+        let mut out = [TireForces::ZERO; 4];
+        for w in 0..4 {
+            out[w] = match &prepared[w] {
+                Prepared::Done(f) => *f,
+                Prepared::Curves(p) => {
+                    let mut values = [0.0; CURVES];
+                    for j in 0..CURVES {
+                        values[j] = y[w * CURVES + j] + sv[w * CURVES + j];
+                    }
+                    tires[w].finish(p, &values, &measured[w], mode)
+                }
+            };
+            if tires[w].mirrored() {
+                out[w] = out[w].mirrored();
+            }
+        }
+        out
     }
 
     fn mirrored(&self) -> bool {

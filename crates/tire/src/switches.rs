@@ -90,7 +90,7 @@ impl UseMode {
             raw: Some(raw),
             outputs,
             default_mode,
-            relaxation: (magnitude / 10) % 10 != 0,
+            relaxation: !(magnitude / 10).is_multiple_of(10),
             mirrored: raw < 0,
             turn_slip,
         })

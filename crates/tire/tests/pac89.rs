@@ -307,3 +307,68 @@ fn no_load_or_no_friction_gives_no_force() {
     let f = tire.forces(&ice);
     assert!(f.is_finite() && f.fx_n == 0.0 && f.fy_n == 0.0 && f.mz_nm == 0.0);
 }
+
+/// Four wheels evaluated at once give what four single evaluations give, to the few 1e-16
+/// relative by which the lane functions differ from libm: over loads (none, light, beyond
+/// FZMAX), slips (locked, spinning, sliding sideways), camber, friction (none, ice, dry),
+/// low speed, both sides mounted, both slip modes.
+#[test]
+fn four_wheels_at_once_match_one_at_a_time() {
+    let text = seed_text();
+    let left = Tire::from_tir(&TirFile::parse(&text, "seed").unwrap()).unwrap();
+    let right = left.clone().mounted_on(Side::Right);
+    let tires = [&left, &right, &left, &right];
+    let loads: [f64; 6] = [0.0, 30.0, 800.0, 4000.0, 7500.0, 40_000.0];
+    let slips = [
+        (-1.0, 0.0),
+        (0.0, 0.0),
+        (0.03, -2.0),
+        (0.3, 8.0),
+        (-0.08, 25.0),
+        (2.0, -89.0),
+    ];
+    let mut worst = 0.0f64;
+    let mut n = 0;
+    for (k, &fz) in loads.iter().enumerate() {
+        for &(kappa, alpha_deg) in &slips {
+            for (mu, vx) in [(1.0, 25.0), (0.3, 12.0), (0.0, 20.0), (1.0, 0.4)] {
+                let inputs: [TireInput; 4] = std::array::from_fn(|w| TireInput {
+                    fz_n: if w == 1 {
+                        loads[(k + 3) % loads.len()]
+                    } else {
+                        fz * (1.0 - 0.1 * w as f64)
+                    },
+                    kappa: kappa * (1.0 + 0.2 * w as f64),
+                    alpha_rad: (alpha_deg - 3.0 * w as f64).to_radians(),
+                    gamma_rad: (1.5 - w as f64).to_radians(),
+                    vx_mps: vx,
+                    mu: if w == 3 { 0.8 * mu } else { mu },
+                });
+                for mode in [SlipMode::Combined, SlipMode::Pure] {
+                    let four = Tire::evaluate_four(tires, &inputs, mode);
+                    for w in 0..4 {
+                        let one = tires[w].evaluate(&inputs[w], mode);
+                        let pairs = [
+                            (four[w].fx_n, one.fx_n),
+                            (four[w].fy_n, one.fy_n),
+                            (four[w].fz_n, one.fz_n),
+                            (four[w].mx_nm, one.mx_nm),
+                            (four[w].my_nm, one.my_nm),
+                            (four[w].mz_nm, one.mz_nm),
+                        ];
+                        for (a, b) in pairs {
+                            // Relative to the force's scale (a value that crosses zero keeps
+                            // the absolute error of its terms).
+                            let scale = one.fz_n.max(1.0);
+                            let d = (a - b).abs() / scale;
+                            assert!(d < 1e-14, "{w} {mode:?} {:?}: {a} vs {b}", inputs[w]);
+                            worst = worst.max(d);
+                            n += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    println!("{n} values: largest difference {worst:.2e} of the load");
+}

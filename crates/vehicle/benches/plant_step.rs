@@ -1,6 +1,7 @@
 //! The cost of the plant: one 1 ms step of the sedan preset (four combined-slip PAC2002
 //! tires, `Sedan_Pac02Tire.tir`) in a steady cornering state, and 10 s of simulated driving
-//! (a double lane change at 80 km/h), against a baseline measured in the same run: one
+//! (a double lane change at 80 km/h), and one step of the seed car (four PAC89 tires, evaluated
+//! as lanes) in the same cornering, against a baseline measured in the same run: one
 //! combined-slip evaluation of the sedan tire. A step is four RK4 stages of four tires, so
 //! it costs at least 16 tire evaluations; the ratio step / tire says what the rest costs.
 //!
@@ -79,6 +80,24 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let mut s = black_box(cornering);
             vehicle.step(&mut s, black_box(&cornering_input), &road, DEFAULT_STEP_S);
+            black_box(s)
+        })
+    });
+    // The seed car (PAC89 tires, rear drive) in the same steady cornering.
+    let seed = load_vehicle("seed_car").unwrap();
+    let seed_input = VehicleInput {
+        steering_wheel_angle_rad: 0.6,
+        drive_torque_nm: [0.0, 0.0, 60.0, 60.0],
+        ..VehicleInput::default()
+    };
+    let mut seed_cornering = seed.initial_state(SPEED_MPS, 0.0, 0.0, 0.0);
+    for _ in 0..3000 {
+        seed.step(&mut seed_cornering, &seed_input, &road, DEFAULT_STEP_S);
+    }
+    group.bench_function("one 1 ms step, seed car, steady cornering", |b| {
+        b.iter(|| {
+            let mut s = black_box(seed_cornering);
+            seed.step(&mut s, black_box(&seed_input), &road, DEFAULT_STEP_S);
             black_box(s)
         })
     });

@@ -116,6 +116,25 @@ struct Commands {
     brake_nm: [f64; 4],
 }
 
+/// A wheel's kinematics within one evaluation of the equations.
+#[derive(Clone, Copy, Debug, Default)]
+struct WheelKinematics {
+    /// Sine and cosine of the road-wheel angle.
+    sin_d: f64,
+    cos_d: f64,
+    /// Wheel-centre velocity in the wheel frame, m/s.
+    vcx: f64,
+    vcy: f64,
+    /// Spin, rad/s.
+    omega: f64,
+    /// Effective rolling radius, m.
+    re: f64,
+    /// Longitudinal slip velocity, m/s.
+    vsx: f64,
+    /// The tire's low-speed threshold, m/s.
+    vx_low: f64,
+}
+
 /// Everything one evaluation of the equations produces.
 struct Evaluation {
     /// Relaxation lengths used for the tires, m.
@@ -516,6 +535,9 @@ impl Vehicle {
             lateral_m: 0.0,
         }; 4];
         let relax = p.tires.slip_dynamics == SlipDynamicsParam::Relaxation;
+        // The wheels' kinematics and tire inputs, then the four tires at once.
+        let mut kin = [WheelKinematics::default(); 4];
+        let mut inputs = [TireInput::default(); 4];
         for i in 0..4 {
             let tire = &self.tires[i];
             let (xi, yi) = d.position_m[i];
@@ -537,17 +559,53 @@ impl Vehicle {
             let world_x = s.x_m + xi * cos_yaw - yi * sin_yaw;
             let world_y = s.y_m + xi * sin_yaw + yi * cos_yaw;
             let mu = road.mu_at(world_x, world_y);
-            let f = tire.evaluate(
-                &TireInput {
-                    fz_n: fz[i],
-                    kappa,
-                    alpha_rad: alpha,
-                    gamma_rad: d.camber_rad[i],
-                    vx_mps: vcx,
-                    mu,
-                },
-                SlipMode::Combined,
-            );
+            inputs[i] = TireInput {
+                fz_n: fz[i],
+                kappa,
+                alpha_rad: alpha,
+                gamma_rad: d.camber_rad[i],
+                vx_mps: vcx,
+                mu,
+            };
+            kin[i] = WheelKinematics {
+                sin_d,
+                cos_d,
+                vcx,
+                vcy,
+                omega,
+                re,
+                vsx,
+                vx_low,
+            };
+        }
+
+        let tires = [
+            &self.tires[0],
+            &self.tires[1],
+            &self.tires[2],
+            &self.tires[3],
+        ];
+        let all_forces = Tire::evaluate_four(tires, &inputs, SlipMode::Combined);
+        for i in 0..4 {
+            let tire = &self.tires[i];
+            let (xi, yi) = d.position_m[i];
+            let WheelKinematics {
+                sin_d,
+                cos_d,
+                vcx,
+                vcy,
+                omega,
+                re,
+                vsx,
+                vx_low,
+            } = kin[i];
+            let TireInput {
+                kappa,
+                alpha_rad: alpha,
+                mu,
+                ..
+            } = inputs[i];
+            let f = all_forces[i];
             // Below VXLOW the carcass damping acts beside its spring (module doc).
             let (fx_n, fy_n) = if relax {
                 let w = 1.0 - low_speed_factor(vcx, vx_low);

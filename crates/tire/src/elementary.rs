@@ -1,0 +1,284 @@
+//! The Magic Formula's elementary functions over lanes of f64 (four per AVX2 vector), for
+//! evaluating several curves (the four wheels' forces, their zero-slip residuals) at once.
+//!
+//! One combined-slip evaluation of a tire calls `atan` a dozen times and `sin` half as often,
+//! in chains (`sin(C atan(B x - E (B x - atan(B x))))`); with libm these calls were half of a
+//! plant step, and one after another they cannot overlap. Evaluated as lanes, independent
+//! curves share the instructions. Method (Muller, *Elementary Functions: Algorithms and
+//! Implementation*, 3rd ed., ch. 11): reduce the argument to a short interval around zero,
+//! then one near-minimax polynomial. The coefficients are Chebyshev fits computed for this
+//! crate with mpmath at 60 digits (`mpmath.chebyfit`), of these functions of `z = u^2`:
+//!
+//! - `atan(u) = u + u z A(z)` on `|u| <= tan(pi/8)` (11 coefficients, fit error 3e-17), after
+//!   `atan(x) = pi/2 - atan(1/x)` for `|x| > 1` and `atan(t) = pi/4 + atan((t - 1)/(t + 1))`
+//!   for `tan(pi/8) < t <= 1`;
+//! - `sin(r) = r + r z S(z)`, `cos(r) = 1 - z/2 + z^2 C(z)` on `|r| <= pi/4` (6 coefficients
+//!   each, fit errors 2e-17 and 1e-18), after `r = x - n pi/2` with `pi/2` split in three
+//!   parts (Cody and Waite), so `n pi/2` is exact to 119 bits for `|n| < 2^17`. A vector with
+//!   a lane beyond [`REDUCTION_LIMIT`] (or infinite) is handed to libm.
+//!
+//! The vector code runs where the CPU has AVX2 and FMA (checked at run time, once per call);
+//! elsewhere every lane calls libm. Accuracy, measured by the dense-grid test
+//! `tests/elementary.rs` over every input range the models use and beyond (all finite inputs
+//! for `atan`, |x| <= 1e5 for `sin`, the multiples of pi/2 included): within a few 1e-16
+//! relative of libm (the bound for the tire results not to move is 1e-12). NaN gives NaN,
+//! `atan(+-inf) = +-pi/2`.
+
+use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, FRAC_PI_4};
+
+/// Lanes per vector; the lane counts of the functions here are multiples of it.
+pub const LANES: usize = 4;
+
+/// Largest |x| (rad) that [`sin`] reduces itself; beyond it libm is called.
+pub const REDUCTION_LIMIT: f64 = 1e5;
+
+/// `tan(pi/8)`: the second argument reduction of `atan` applies above it.
+const TAN_PI_8: f64 = 0.414_213_562_373_095_03;
+/// The rounding error of `FRAC_PI_4` (pi/4 - FRAC_PI_4).
+const FRAC_PI_4_LO: f64 = 3.061_616_997_868_383e-17;
+/// The rounding error of `FRAC_PI_2`.
+const FRAC_PI_2_LO: f64 = 6.123_233_995_736_766e-17;
+/// pi/2 in three parts: 33 bits, 33 bits, 53 bits (the sum is pi/2 to 1e-37).
+const PIO2_1: f64 = 1.570_796_326_734_125_6;
+const PIO2_2: f64 = 6.077_100_506_303_966e-11;
+const PIO2_3: f64 = 2.022_266_248_795_950_6e-21;
+
+/// `(atan(u) / u - 1) / u^2` as a polynomial in `u^2` on [0, tan^2(pi/8)].
+const ATAN: [f64; 11] = [
+    -0.333_333_333_333_333_3,
+    0.199_999_999_999_955_2,
+    -0.142_857_142_846_665_42,
+    0.111_111_110_152_563_61,
+    -0.090_909_045_781_239_03,
+    0.076_921_831_908_260_87,
+    -0.066_645_114_473_819_48,
+    0.058_581_489_128_022_1,
+    -0.050_854_497_379_402_6,
+    0.039_231_658_295_587_19,
+    -0.019_176_887_119_062_26,
+];
+
+/// `(sin(r) / r - 1) / r^2` as a polynomial in `r^2` on [0, (pi/4)^2].
+const SIN: [f64; 6] = [
+    -0.166_666_666_666_666_66,
+    0.008_333_333_333_330_948,
+    -0.000_198_412_698_367_585_74,
+    2.755_731_610_255_244e-6,
+    -2.505_113_184_500_362_4e-8,
+    1.591_812_929_486_660_8e-10,
+];
+
+/// `(cos(r) - 1 + r^2/2) / r^4` as a polynomial in `r^2` on [0, (pi/4)^2].
+const COS: [f64; 6] = [
+    0.041_666_666_666_666_664,
+    -0.001_388_888_888_888_739_8,
+    2.480_158_729_876_569e-5,
+    -2.755_731_727_172_979_3e-7,
+    2.087_614_626_840_32e-9,
+    -1.138_263_242_552_171_7e-11,
+];
+
+/// `atan` of every lane, rad.
+pub fn atan<const N: usize>(x: &[f64; N]) -> [f64; N] {
+    const { assert!(N.is_multiple_of(LANES)) };
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        // SAFETY: the CPU has AVX2 and FMA (checked just above).
+        return unsafe { avx2::atan(x) };
+    }
+    x.map(f64::atan)
+}
+
+/// `sin` of every lane, argument in rad.
+pub fn sin<const N: usize>(x: &[f64; N]) -> [f64; N] {
+    const { assert!(N.is_multiple_of(LANES)) };
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        // SAFETY: as in `atan`.
+        return unsafe { avx2::sin(x) };
+    }
+    x.map(f64::sin)
+}
+
+/// The Magic Formula `d sin(c atan(b x - e (b x - atan(b x))))` of every lane (Pacejka,
+/// *Tire and Vehicle Dynamics*, eq. 4.E9).
+pub fn magic_sine<const N: usize>(
+    d: &[f64; N],
+    c: &[f64; N],
+    b: &[f64; N],
+    e: &[f64; N],
+    x: &[f64; N],
+) -> [f64; N] {
+    const { assert!(N.is_multiple_of(LANES)) };
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        // SAFETY: as in `atan`.
+        return unsafe { avx2::magic_sine(d, c, b, e, x) };
+    }
+    std::array::from_fn(|l| {
+        let bx = b[l] * x[l];
+        d[l] * (c[l] * (bx - e[l] * (bx - bx.atan())).atan()).sin()
+    })
+}
+
+/// Does the CPU have AVX2 and FMA (std caches the answer).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn avx2_fma() -> bool {
+    is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use std::arch::x86_64::*;
+
+    use super::*;
+
+    /// atan of each lane of a chunk array.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn atan<const N: usize>(x: &[f64; N]) -> [f64; N] {
+        let mut out = [0.0; N];
+        for (o, v) in out.chunks_exact_mut(LANES).zip(x.chunks_exact(LANES)) {
+            // SAFETY: both chunks hold four f64.
+            unsafe { _mm256_storeu_pd(o.as_mut_ptr(), atan_v(_mm256_loadu_pd(v.as_ptr()))) };
+        }
+        out
+    }
+
+    /// sin of each lane.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn sin<const N: usize>(x: &[f64; N]) -> [f64; N] {
+        let mut out = [0.0; N];
+        for (o, v) in out.chunks_exact_mut(LANES).zip(x.chunks_exact(LANES)) {
+            // SAFETY: both chunks hold four f64.
+            unsafe { _mm256_storeu_pd(o.as_mut_ptr(), sin_or_libm(_mm256_loadu_pd(v.as_ptr()))) };
+        }
+        out
+    }
+
+    /// The Magic Formula of each lane.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn magic_sine<const N: usize>(
+        d: &[f64; N],
+        c: &[f64; N],
+        b: &[f64; N],
+        e: &[f64; N],
+        x: &[f64; N],
+    ) -> [f64; N] {
+        let mut out = [0.0; N];
+        // Two vectors per round, interleaved: each is a chain of dependent steps, and two
+        // chains in flight keep the FMA units busy.
+        let mut k = 0;
+        while k < N {
+            let two = k + 2 * LANES <= N;
+            // SAFETY: k + 4 <= N (and k + 8 <= N when `two`) for every array.
+            unsafe {
+                let ld = |a: &[f64; N], j: usize| _mm256_loadu_pd(a.as_ptr().add(j));
+                let j = if two { k + LANES } else { k };
+                let (bx0, bx1) = (
+                    _mm256_mul_pd(ld(b, k), ld(x, k)),
+                    _mm256_mul_pd(ld(b, j), ld(x, j)),
+                );
+                let (a0, a1) = atan2_v(bx0, bx1);
+                let (y0, y1) = (
+                    _mm256_fnmadd_pd(ld(e, k), _mm256_sub_pd(bx0, a0), bx0),
+                    _mm256_fnmadd_pd(ld(e, j), _mm256_sub_pd(bx1, a1), bx1),
+                );
+                let (a0, a1) = atan2_v(y0, y1);
+                let s0 = sin_or_libm(_mm256_mul_pd(ld(c, k), a0));
+                let s1 = sin_or_libm(_mm256_mul_pd(ld(c, j), a1));
+                _mm256_storeu_pd(out.as_mut_ptr().add(k), _mm256_mul_pd(ld(d, k), s0));
+                _mm256_storeu_pd(out.as_mut_ptr().add(j), _mm256_mul_pd(ld(d, j), s1));
+            }
+            k += if two { 2 * LANES } else { LANES };
+        }
+        out
+    }
+
+    /// sin of four lanes; libm for all four when one is beyond the reduction limit.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn sin_or_libm(x: __m256d) -> __m256d {
+        let abs = _mm256_andnot_pd(_mm256_set1_pd(-0.0), x);
+        let far = _mm256_cmp_pd::<_CMP_GT_OQ>(abs, _mm256_set1_pd(REDUCTION_LIMIT));
+        if _mm256_movemask_pd(far) != 0 {
+            let mut v = [0.0; LANES];
+            // SAFETY: v holds four f64.
+            unsafe { _mm256_storeu_pd(v.as_mut_ptr(), x) };
+            let v = v.map(f64::sin);
+            // SAFETY: as above.
+            return unsafe { _mm256_loadu_pd(v.as_ptr()) };
+        }
+        sin_v(x)
+    }
+
+    /// atan of two vectors, interleaved.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn atan2_v(x0: __m256d, x1: __m256d) -> (__m256d, __m256d) {
+        (atan_v(x0), atan_v(x1))
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn atan_v(x: __m256d) -> __m256d {
+        let sign_mask = _mm256_set1_pd(-0.0);
+        let a = _mm256_andnot_pd(sign_mask, x);
+        let one = _mm256_set1_pd(1.0);
+        let big = _mm256_cmp_pd::<_CMP_GT_OQ>(a, one);
+        let t = _mm256_blendv_pd(a, _mm256_div_pd(one, a), big);
+        let mid = _mm256_cmp_pd::<_CMP_GT_OQ>(t, _mm256_set1_pd(TAN_PI_8));
+        let q = _mm256_div_pd(_mm256_sub_pd(t, one), _mm256_add_pd(t, one));
+        let u = _mm256_blendv_pd(t, q, mid);
+        let z = _mm256_mul_pd(u, u);
+        let mut p = _mm256_set1_pd(ATAN[10]);
+        for k in (0..10).rev() {
+            p = _mm256_fmadd_pd(p, z, _mm256_set1_pd(ATAN[k]));
+        }
+        let inner = _mm256_fmadd_pd(_mm256_mul_pd(u, z), p, u);
+        let off = _mm256_and_pd(mid, _mm256_set1_pd(FRAC_PI_4));
+        let off_lo = _mm256_and_pd(mid, _mm256_set1_pd(FRAC_PI_4_LO));
+        let small_r = _mm256_add_pd(off, _mm256_add_pd(inner, off_lo));
+        let big_r = _mm256_add_pd(
+            _mm256_sub_pd(_mm256_set1_pd(FRAC_PI_2), off),
+            _mm256_sub_pd(_mm256_sub_pd(_mm256_set1_pd(FRAC_PI_2_LO), off_lo), inner),
+        );
+        let r = _mm256_blendv_pd(small_r, big_r, big);
+        _mm256_or_pd(r, _mm256_and_pd(x, sign_mask))
+    }
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn sin_v(x: __m256d) -> __m256d {
+        let n = _mm256_round_pd::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(
+            _mm256_mul_pd(x, _mm256_set1_pd(FRAC_2_PI)),
+        );
+        let r = _mm256_fnmadd_pd(n, _mm256_set1_pd(PIO2_1), x);
+        let r = _mm256_fnmadd_pd(n, _mm256_set1_pd(PIO2_2), r);
+        let r = _mm256_fnmadd_pd(n, _mm256_set1_pd(PIO2_3), r);
+        let z = _mm256_mul_pd(r, r);
+        let mut ps = _mm256_set1_pd(SIN[5]);
+        let mut pc = _mm256_set1_pd(COS[5]);
+        for k in (0..5).rev() {
+            ps = _mm256_fmadd_pd(ps, z, _mm256_set1_pd(SIN[k]));
+            pc = _mm256_fmadd_pd(pc, z, _mm256_set1_pd(COS[k]));
+        }
+        let s = _mm256_fmadd_pd(_mm256_mul_pd(r, z), ps, r);
+        let c = _mm256_fmadd_pd(
+            _mm256_mul_pd(z, z),
+            pc,
+            _mm256_fnmadd_pd(_mm256_set1_pd(0.5), z, _mm256_set1_pd(1.0)),
+        );
+        let ni = _mm256_cvtpd_epi32(n);
+        let ni = _mm256_cvtepi32_epi64(ni);
+        let odd = _mm256_castsi256_pd(_mm256_cmpeq_epi64(
+            _mm256_and_si256(ni, _mm256_set1_epi64x(1)),
+            _mm256_set1_epi64x(1),
+        ));
+        let neg = _mm256_castsi256_pd(_mm256_slli_epi64::<62>(_mm256_and_si256(
+            ni,
+            _mm256_set1_epi64x(2),
+        )));
+        let v = _mm256_blendv_pd(s, c, odd);
+        _mm256_xor_pd(v, neg)
+    }
+}
