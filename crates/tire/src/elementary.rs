@@ -115,10 +115,7 @@ pub fn magic_sine<const N: usize>(
         // SAFETY: as in `atan`.
         return unsafe { avx2::magic_sine(d, c, b, e, x) };
     }
-    std::array::from_fn(|l| {
-        let bx = b[l] * x[l];
-        d[l] * (c[l] * (bx - e[l] * (bx - bx.atan())).atan()).sin()
-    })
+    std::array::from_fn(|l| crate::mf::magic_sine(d[l], c[l], b[l], e[l], x[l]))
 }
 
 /// Does the CPU have AVX2 and FMA (std caches the answer).
@@ -134,24 +131,26 @@ mod avx2 {
 
     use super::*;
 
-    /// atan of each lane of a chunk array.
+    /// atan of each lane.
     #[target_feature(enable = "avx2,fma")]
     pub(super) fn atan<const N: usize>(x: &[f64; N]) -> [f64; N] {
-        let mut out = [0.0; N];
-        for (o, v) in out.chunks_exact_mut(LANES).zip(x.chunks_exact(LANES)) {
-            // SAFETY: both chunks hold four f64.
-            unsafe { _mm256_storeu_pd(o.as_mut_ptr(), atan_v(_mm256_loadu_pd(v.as_ptr()))) };
-        }
-        out
+        map_vectors(x, |v| atan_v(v))
     }
 
     /// sin of each lane.
     #[target_feature(enable = "avx2,fma")]
     pub(super) fn sin<const N: usize>(x: &[f64; N]) -> [f64; N] {
+        map_vectors(x, |v| sin_or_libm(v))
+    }
+
+    /// `f` of each vector of four lanes.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn map_vectors<const N: usize>(x: &[f64; N], f: impl Fn(__m256d) -> __m256d) -> [f64; N] {
         let mut out = [0.0; N];
         for (o, v) in out.chunks_exact_mut(LANES).zip(x.chunks_exact(LANES)) {
             // SAFETY: both chunks hold four f64.
-            unsafe { _mm256_storeu_pd(o.as_mut_ptr(), sin_or_libm(_mm256_loadu_pd(v.as_ptr()))) };
+            unsafe { _mm256_storeu_pd(o.as_mut_ptr(), f(_mm256_loadu_pd(v.as_ptr()))) };
         }
         out
     }

@@ -7,7 +7,8 @@
 //! - [`slip`]: slip kinematics (seed eqs. 3-4) and the low-speed fade.
 //! - [`transient`]: first-order relaxation of the slips.
 //! - [`combined`]: the friction-ellipse combination (seed eq. 5).
-//! - [`elementary`]: `atan`, `sin`, `cos`, `tan` for the inner loop (libm to a few 1e-16).
+//! - [`elementary`]: `atan`, `sin` and the Magic Formula over lanes (AVX2), within a few
+//!   1e-16 of libm.
 //!
 //! Axes ISO-W (x forward, y left, z up at the contact point), SI units, angles in radians.
 //! Turn slip (MF 6.x TURNSLIP_COEFFICIENTS) is not modelled yet: those coefficients are

@@ -42,7 +42,7 @@
 
 use crate::combined::{friction_ellipse, PureSlipForces};
 use crate::elementary;
-use crate::mf::sin_2atan;
+use crate::mf::{magic_sine, sin_2atan};
 use crate::model::{
     PeakFriction, RelaxationLengths, Side, SlipMode, SlipStiffness, TireDescription, TireForces,
     TireInput, TireModel,
@@ -99,8 +99,7 @@ impl Curve {
     /// `D sin(C atan(B x - E (B x - atan(B x)))) + Sv` at `x = slip + Sh`.
     #[inline]
     fn at(&self, slip: f64) -> f64 {
-        let bx = self.b * (slip + self.sh);
-        self.d * (self.c * (bx - self.e * (bx - bx.atan())).atan()).sin() + self.sv
+        magic_sine(self.d, self.c, self.b, self.e, slip + self.sh) + self.sv
     }
 }
 

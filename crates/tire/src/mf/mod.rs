@@ -77,7 +77,7 @@ use self::aligning::{Aligning, AligningInput};
 use self::lateral::Lateral;
 use self::longitudinal::Longitudinal;
 use self::magic::sgn1;
-pub(crate) use self::magic::sin_2atan;
+pub(crate) use self::magic::{magic_sine, sin_2atan};
 use self::overturning_rolling::OverturningRolling;
 use self::params::{any_nonzero, Family, General, Load};
 use self::relaxation::Relaxation;
