@@ -70,6 +70,36 @@ fn bench(c: &mut Criterion) {
             black_box(elementary::magic_sine(&dd, &cc, &bb, &ee, &lanes[k]))
         })
     });
+    // Four wheels (left and right mounted) one at a time and at once (`Tire::evaluate_four`).
+    for file in ["seed_car_pac89.tir", "Sedan_Pac02Tire.tir"] {
+        let path = format!("{}/../../data/tir/{file}", env!("CARGO_MANIFEST_DIR"));
+        let left = Tire::from_file(&path).unwrap();
+        let right = left.clone().mounted_on(yawlab_tire::Side::Right);
+        let tires = [&left, &right, &left, &right];
+        let points = inputs(left.nominal_load_n());
+        let quads: Vec<[TireInput; 4]> = (0..64)
+            .map(|k| std::array::from_fn(|w| points[(k + 16 * w) & 63]))
+            .collect();
+        let mut k = 0usize;
+        group.bench_function(format!("four tires one at a time ({file})"), |b| {
+            b.iter(|| {
+                k = (k + 1) & 63;
+                let q = black_box(&quads[k]);
+                black_box([0, 1, 2, 3].map(|w| tires[w].evaluate(&q[w], SlipMode::Combined)))
+            })
+        });
+        let mut k = 0usize;
+        group.bench_function(format!("four tires at once ({file})"), |b| {
+            b.iter(|| {
+                k = (k + 1) & 63;
+                black_box(Tire::evaluate_four(
+                    tires,
+                    black_box(&quads[k]),
+                    SlipMode::Combined,
+                ))
+            })
+        });
+    }
     for file in FILES {
         let path = format!("{}/../../data/tir/{file}", env!("CARGO_MANIFEST_DIR"));
         let tire = Tire::from_file(&path).unwrap();

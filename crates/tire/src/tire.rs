@@ -59,18 +59,24 @@ impl Tire {
     }
 
     /// Evaluate four tires (a car's wheels) at once: the same forces as four
-    /// [`TireModel::evaluate`] calls (to the few 1e-16 relative of
-    /// [`crate::elementary`]), faster where the models can share their curves' lanes
-    /// (PAC89: [`Pac89::evaluate_four`]); other models are evaluated one by one.
+    /// [`TireModel::evaluate`] calls (to the few 1e-16 relative of [`crate::elementary`]),
+    /// their pure-slip curves as lanes when the four are of one kind
+    /// ([`Pac89::evaluate_four`], [`MagicFormula::evaluate_four`]); a mix is evaluated one
+    /// by one.
     pub fn evaluate_four(
         tires: [&Tire; 4],
         inputs: &[TireInput; 4],
         mode: SlipMode,
     ) -> [TireForces; 4] {
-        if let [Tire::Pac89(a), Tire::Pac89(b), Tire::Pac89(c), Tire::Pac89(d)] = tires {
-            return Pac89::evaluate_four([a, b, c, d], inputs, mode);
+        match tires {
+            [Tire::Pac89(a), Tire::Pac89(b), Tire::Pac89(c), Tire::Pac89(d)] => {
+                Pac89::evaluate_four([a, b, c, d], inputs, mode)
+            }
+            [Tire::MagicFormula(a), Tire::MagicFormula(b), Tire::MagicFormula(c), Tire::MagicFormula(d)] => {
+                MagicFormula::evaluate_four([a, b, c, d], inputs, mode)
+            }
+            _ => std::array::from_fn(|w| tires[w].evaluate(&inputs[w], mode)),
         }
-        std::array::from_fn(|w| tires[w].evaluate(&inputs[w], mode))
     }
 
     fn inner(&self) -> &dyn TireModel {

@@ -15,7 +15,7 @@
 //!   horizontal shift as `(Kyg0 gamma - SVyg) / Kya`; PEY5 in Ey; PPY3-4 in muy; the
 //!   digressive lambda'_muy (A_mu = 10) in the vertical shifts.
 
-use super::magic::{cos_atan, digressive, magic_cosine, magic_sine, nonzero, sgn1, sin_2atan, EPS};
+use super::magic::{cos_atan, digressive, magic_cosine, nonzero, sgn1, sin_2atan, CurvePoint, EPS};
 use super::params::{coefficients, Family, General, Load};
 use crate::tir::TirFile;
 use crate::TireError;
@@ -123,12 +123,18 @@ pub(crate) struct PureLateral {
 }
 
 impl PureLateral {
-    /// Fy0(alpha), N (eq. 4.E19), alpha in the file's convention.
+    /// The curve point of Fy0(alpha), N (eq. 4.E19), alpha in the file's convention.
     #[inline]
-    pub(crate) fn force(&self, alpha: f64) -> f64 {
+    pub(crate) fn point(&self, alpha: f64) -> CurvePoint {
         let ay = alpha + self.sh;
-        let e = (self.e_a * (self.e_b - self.e_c * sgn1(ay))).min(1.0);
-        magic_sine(self.d, self.c, self.b, e, ay) + self.sv
+        CurvePoint {
+            d: self.d,
+            c: self.c,
+            b: self.b,
+            e: (self.e_a * (self.e_b - self.e_c * sgn1(ay))).min(1.0),
+            x: ay,
+            sv: self.sv,
+        }
     }
 }
 

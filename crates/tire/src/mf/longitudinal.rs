@@ -9,7 +9,7 @@
 //! - MF 6.x has PPX1-4 (slip stiffness and friction vs. pressure), RBX3 (camber in Bxa) and
 //!   uses the digressive lambda'_mux (A_mu = 10) in the vertical shift SVx.
 
-use super::magic::{cos_atan, digressive, magic_cosine, magic_sine, nonzero, sgn0, sgn1, EPS};
+use super::magic::{cos_atan, digressive, magic_cosine, nonzero, sgn0, sgn1, CurvePoint, EPS};
 use super::params::{coefficients, Family, Load};
 use crate::tir::TirFile;
 use crate::TireError;
@@ -89,12 +89,18 @@ pub(crate) struct PureLongitudinal {
 }
 
 impl PureLongitudinal {
-    /// Fx0(kappa), N (eq. 4.E9, with Ex <= 1 of eq. 4.E14).
+    /// The curve point of Fx0(kappa), N (eq. 4.E9, with Ex <= 1 of eq. 4.E14).
     #[inline]
-    pub(crate) fn force(&self, kappa: f64) -> f64 {
+    pub(crate) fn point(&self, kappa: f64) -> CurvePoint {
         let kx = kappa + self.sh;
-        let e = (self.e_base * (1.0 - self.pex4 * sgn0(kx))).min(1.0);
-        magic_sine(self.d, self.c, self.b, e, kx) + self.sv
+        CurvePoint {
+            d: self.d,
+            c: self.c,
+            b: self.b,
+            e: (self.e_base * (1.0 - self.pex4 * sgn0(kx))).min(1.0),
+            x: kx,
+            sv: self.sv,
+        }
     }
 }
 

@@ -11,6 +11,27 @@ pub(crate) fn magic_sine(d: f64, c: f64, b: f64, e: f64, x: f64) -> f64 {
     d * (c * (bx - e * (bx - bx.atan())).atan()).sin()
 }
 
+/// One point of a Magic Formula curve: `d sin(c atan(b x - e (b x - atan(b x)))) + sv`, the
+/// factors and shifts evaluated, the slip shifted (so curves can be evaluated as lanes).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct CurvePoint {
+    pub(crate) d: f64,
+    pub(crate) c: f64,
+    pub(crate) b: f64,
+    pub(crate) e: f64,
+    /// The shifted slip.
+    pub(crate) x: f64,
+    pub(crate) sv: f64,
+}
+
+impl CurvePoint {
+    /// The curve's value there.
+    #[inline]
+    pub(crate) fn value(&self) -> f64 {
+        magic_sine(self.d, self.c, self.b, self.e, self.x) + self.sv
+    }
+}
+
 /// `cos(C atan(B x - E (B x - atan(B x))))`, the cosine version used by the combined-slip
 /// weighting functions (eqs. 4.E51, 4.E59) and the pneumatic trail (eq. 4.E33).
 #[inline]

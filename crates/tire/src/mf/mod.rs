@@ -75,9 +75,11 @@ mod rolling_radius;
 
 use self::aligning::{Aligning, AligningInput};
 use self::lateral::Lateral;
+use self::lateral::PureLateral;
 use self::longitudinal::Longitudinal;
-use self::magic::sgn1;
+use self::longitudinal::PureLongitudinal;
 pub(crate) use self::magic::{magic_sine, sin_2atan};
+use self::magic::{sgn1, CurvePoint};
 use self::overturning_rolling::OverturningRolling;
 use self::params::{any_nonzero, Family, General, Load};
 use self::relaxation::Relaxation;
@@ -327,13 +329,34 @@ impl MagicFormula {
     /// Forces on the side the file was measured on.
     #[inline]
     fn evaluate_measured(&self, input: &TireInput, mode: SlipMode) -> TireForces {
+        match self.prepare(input, mode) {
+            Prepared::Done(forces) => forces,
+            Prepared::Slips(stage) => {
+                let values = stage.pure.as_ref().map_or([0.0; PURE_CURVES], |p| {
+                    std::array::from_fn(|j| {
+                        if p.needed[j] {
+                            p.points[j].value()
+                        } else {
+                            0.0
+                        }
+                    })
+                });
+                self.finish(&stage, &values, mode)
+            }
+        }
+    }
+
+    /// An evaluation on the measured side up to its pure-slip curves, or its result when it
+    /// needs none (no load, USE_MODE 0).
+    #[inline]
+    fn prepare(&self, input: &TireInput, mode: SlipMode) -> Prepared {
         let outputs = self.use_mode.outputs;
         let given_fz = input.fz_n;
         if given_fz.is_nan() || given_fz <= 0.0 || outputs == Outputs::FzOnly {
-            return TireForces {
+            return Prepared::Done(TireForces {
                 fz_n: given_fz.max(0.0),
                 ..TireForces::default()
-            };
+            });
         }
         let half_pi = std::f64::consts::FRAC_PI_2;
         let mut kappa = input.kappa.clamp(-MAX_KAPPA, MAX_KAPPA);
@@ -350,21 +373,65 @@ impl MagicFormula {
         } else {
             0.0
         };
-        let load = self.general.load(given_fz);
-        let (fx, fy, mz) = if mu > 0.0 {
-            self.friction_forces(&load, kappa, alpha, gamma, vx, mu, mode)
-        } else {
-            (0.0, 0.0, 0.0)
+        let g = &self.general;
+        let load = g.load(given_fz);
+        let w = low_speed_factor(vx, g.vxlow);
+        let pure = (mu > 0.0).then(|| {
+            let px = self.longitudinal.pure(&load, gamma, mu, w);
+            let py = self.lateral.pure(g, &load, gamma, mu, w);
+            let ellipse = mode == SlipMode::Combined && (self.fx_ellipse || self.fy_ellipse);
+            // MF 6.x's trail multiplies Fy0 at zero camber (see `friction_forces`).
+            let flat = g.family == Family::Mf6 && gamma != 0.0;
+            let flat_point = if flat {
+                self.lateral.pure(g, &load, 0.0, mu, w).point(alpha)
+            } else {
+                CurvePoint::default()
+            };
+            PureSlip {
+                points: [
+                    px.point(kappa),
+                    py.point(alpha),
+                    px.point(0.0),
+                    py.point(0.0),
+                    flat_point,
+                ],
+                needed: [true, true, ellipse, ellipse, flat],
+                px,
+                py,
+            }
+        });
+        Prepared::Slips(SlipStage {
+            given_fz,
+            load,
+            kappa,
+            alpha,
+            gamma,
+            vx,
+            mu,
+            w,
+            pure,
+        })
+    }
+
+    /// The forces from the pure-slip curves' values (in the order of [`PureSlip::points`];
+    /// those not needed are not read).
+    #[inline]
+    fn finish(&self, st: &SlipStage, values: &[f64; PURE_CURVES], mode: SlipMode) -> TireForces {
+        let (fx, fy, mz) = match &st.pure {
+            Some(pure) => self.friction_forces(st, pure, values, mode),
+            None => (0.0, 0.0, 0.0),
         };
         let mut forces = TireForces {
             fx_n: fx,
             fy_n: fy,
-            fz_n: given_fz,
-            mx_nm: self.moments.mx(&self.general, &load, fy, gamma),
-            my_nm: self.moments.my(&self.general, &load, fx, gamma, vx),
+            fz_n: st.given_fz,
+            mx_nm: self.moments.mx(&self.general, &st.load, fy, st.gamma),
+            my_nm: self
+                .moments
+                .my(&self.general, &st.load, fx, st.gamma, st.vx),
             mz_nm: mz,
         };
-        match outputs {
+        match self.use_mode.outputs {
             Outputs::Longitudinal => {
                 forces.fy_n = 0.0;
                 forces.mx_nm = 0.0;
@@ -379,25 +446,79 @@ impl MagicFormula {
         forces
     }
 
-    /// Fx, Fy, Mz (N, N, N m) for slips in the file's convention and `mu` > 0.
+    /// Evaluate four tires at once (the four wheels of a car), their pure-slip curves as the
+    /// lanes of [`crate::elementary::magic_sine`]: the same forces as four
+    /// [`TireModel::evaluate`] calls, to the few 1e-16 relative the lane functions differ
+    /// from libm.
+    pub fn evaluate_four(
+        tires: [&MagicFormula; 4],
+        inputs: &[TireInput; 4],
+        mode: SlipMode,
+    ) -> [TireForces; 4] {
+        const N: usize = 4 * PURE_CURVES;
+        let mut measured = *inputs;
+        let mut prepared = [const { Prepared::Done(TireForces::ZERO) }; 4];
+        // Lane w * PURE_CURVES + j: curve j of wheel w (unused lanes: flat zero curves).
+        let (mut d, mut c, mut b, mut e, mut x) =
+            ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
+        let mut sv = [0.0; N];
+        for w in 0..4 {
+            if tires[w].mirrored {
+                measured[w] = inputs[w].mirrored();
+            }
+            prepared[w] = tires[w].prepare(&measured[w], mode);
+            if let Prepared::Slips(SlipStage { pure: Some(p), .. }) = &prepared[w] {
+                for (j, q) in p.points.iter().enumerate() {
+                    let l = w * PURE_CURVES + j;
+                    (d[l], c[l], b[l], e[l], x[l], sv[l]) = (q.d, q.c, q.b, q.e, q.x, q.sv);
+                }
+            }
+        }
+        // Pad the lanes to whole vectors of the lane functions.
+        let y = crate::elementary::magic_sine(&pad(d), &pad(c), &pad(b), &pad(e), &pad(x));
+        let mut out = [TireForces::ZERO; 4];
+        for w in 0..4 {
+            out[w] = match &prepared[w] {
+                Prepared::Done(f) => *f,
+                Prepared::Slips(stage) => {
+                    let mut values = [0.0; PURE_CURVES];
+                    for j in 0..PURE_CURVES {
+                        values[j] = y[w * PURE_CURVES + j] + sv[w * PURE_CURVES + j];
+                    }
+                    tires[w].finish(stage, &values, mode)
+                }
+            };
+            if tires[w].mirrored {
+                out[w] = out[w].mirrored();
+            }
+        }
+        out
+    }
+
+    /// Fx, Fy, Mz (N, N, N m) for slips in the file's convention and `mu` > 0, from the
+    /// pure-slip curves' values.
     #[inline]
-    #[allow(clippy::too_many_arguments)]
     fn friction_forces(
         &self,
-        load: &Load,
-        kappa: f64,
-        alpha: f64,
-        gamma: f64,
-        vx: f64,
-        mu: f64,
+        st: &SlipStage,
+        pure: &PureSlip,
+        values: &[f64; PURE_CURVES],
         mode: SlipMode,
     ) -> (f64, f64, f64) {
         let g = &self.general;
-        let w = low_speed_factor(vx, g.vxlow);
-        let px = self.longitudinal.pure(load, gamma, mu, w);
-        let py = self.lateral.pure(g, load, gamma, mu, w);
-        let fx0 = px.force(kappa);
-        let fy0 = py.force(alpha);
+        let SlipStage {
+            load,
+            kappa,
+            alpha,
+            gamma,
+            vx,
+            mu,
+            w,
+            ..
+        } = *st;
+        let load = &load;
+        let (px, py) = (&pure.px, &pure.py);
+        let [fx0, fy0, fx0_at_zero, fy0_at_zero, fy0_flat] = *values;
 
         let (fx, fy, gyk, combined) = match mode {
             SlipMode::Pure => (fx0, fy0, 1.0, None),
@@ -409,8 +530,8 @@ impl MagicFormula {
                         &PureSlipForces {
                             fx0_n: fx0,
                             fy0_n: fy0,
-                            fx0_at_zero_n: px.force(0.0),
-                            fy0_at_zero_n: py.force(0.0),
+                            fx0_at_zero_n: fx0_at_zero,
+                            fy0_at_zero_n: fy0_at_zero,
                             peak_x_n: px.d.abs(),
                             peak_y_n: py.d.abs(),
                         },
@@ -425,7 +546,7 @@ impl MagicFormula {
                 let (gyk, fy) = match ellipse {
                     Some(e) if self.fy_ellipse => (e.factor_y, e.fy_n),
                     _ => {
-                        let (gyk, svyk) = self.lateral.weight(load, &py, kappa, alpha, gamma, w);
+                        let (gyk, svyk) = self.lateral.weight(load, py, kappa, alpha, gamma, w);
                         (gyk, gyk * fy0 + svyk)
                     }
                 };
@@ -446,11 +567,7 @@ impl MagicFormula {
                 }
             }
             Family::Mf6 => {
-                let fy0_flat = if gamma == 0.0 {
-                    fy0
-                } else {
-                    self.lateral.pure(g, load, 0.0, mu, w).force(alpha)
-                };
+                let fy0_flat = if gamma == 0.0 { fy0 } else { fy0_flat };
                 gyk * fy0_flat
             }
         };
@@ -491,6 +608,58 @@ impl MagicFormula {
             (false, true) => format!("Fx: {mf_x}; Fy: friction ellipse (no RBY1/RCY1)"),
         }
     }
+}
+
+/// Pure-slip curves of an evaluation: Fx0(kappa), Fy0(alpha), Fx0(0), Fy0(0) (the friction
+/// ellipse's residuals) and Fy0(alpha) at zero camber (MF 6.x's trail).
+const PURE_CURVES: usize = 5;
+
+/// The lane count of [`MagicFormula::evaluate_four`], four wheels' curves rounded up to whole
+/// vectors.
+const PADDED: usize =
+    (4 * PURE_CURVES).div_ceil(crate::elementary::LANES) * crate::elementary::LANES;
+
+/// `lanes` followed by zeros, to [`PADDED`] lanes.
+fn pad(lanes: [f64; 4 * PURE_CURVES]) -> [f64; PADDED] {
+    let mut out = [0.0; PADDED];
+    out[..lanes.len()].copy_from_slice(&lanes);
+    out
+}
+
+/// An evaluation before its pure-slip curves are evaluated.
+// Lives on the stack for one evaluation; boxing the large variant would allocate in the
+// plant's inner step.
+#[allow(clippy::large_enum_variant)]
+enum Prepared {
+    /// No load, or USE_MODE 0: the result needs no curve.
+    Done(TireForces),
+    /// The clamped slips, the load and, with friction, the curves.
+    Slips(SlipStage),
+}
+
+/// The inputs of an evaluation as the equations use them.
+struct SlipStage {
+    /// The load given, N (the equations use `load`, capped).
+    given_fz: f64,
+    load: Load,
+    kappa: f64,
+    alpha: f64,
+    gamma: f64,
+    vx: f64,
+    mu: f64,
+    /// Low-speed fade.
+    w: f64,
+    /// None when there is no friction.
+    pure: Option<PureSlip>,
+}
+
+/// The pure-slip constants and the curve points of [`PURE_CURVES`].
+struct PureSlip {
+    px: PureLongitudinal,
+    py: PureLateral,
+    points: [CurvePoint; PURE_CURVES],
+    /// Which points the evaluation reads (the others need not be evaluated).
+    needed: [bool; PURE_CURVES],
 }
 
 impl TireModel for MagicFormula {

@@ -1,0 +1,86 @@
+//! Four wheels evaluated at once ([`Tire::evaluate_four`], the curves as lanes) give what four
+//! single evaluations give, to the few 1e-16 relative by which the lane functions differ from
+//! libm, for every shipped property file: over loads (none, light, beyond the cap), slips
+//! (locked, spinning, sliding sideways), camber (zero in one lane), friction (none, ice, dry),
+//! low speed, both sides mounted, both slip modes.
+
+use yawlab_tire::{Side, SlipMode, Tire, TireInput, TireModel};
+
+const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/tir");
+
+#[test]
+fn four_wheels_at_once_match_one_at_a_time() {
+    let mut files: Vec<_> = std::fs::read_dir(DATA)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "tir"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 6, "{files:?}");
+    let loads: [f64; 6] = [0.0, 30.0, 800.0, 4000.0, 7500.0, 40_000.0];
+    let slips = [
+        (-1.0, 0.0),
+        (0.0, 0.0),
+        (0.03, -2.0),
+        (0.3, 8.0),
+        (-0.08, 25.0),
+        (2.0, -89.0),
+    ];
+    for file in &files {
+        let left = Tire::from_file(file).unwrap();
+        let right = left.clone().mounted_on(Side::Right);
+        let tires = [&left, &right, &left, &right];
+        let scale_n = left.nominal_load_n() / 4000.0;
+        let mut worst = 0.0f64;
+        let mut n = 0;
+        for (k, &fz) in loads.iter().enumerate() {
+            for &(kappa, alpha_deg) in &slips {
+                for (mu, vx) in [(1.0, 25.0), (0.3, 12.0), (0.0, 20.0), (1.0, 0.4)] {
+                    let inputs: [TireInput; 4] = std::array::from_fn(|w| TireInput {
+                        fz_n: scale_n
+                            * if w == 1 {
+                                loads[(k + 3) % loads.len()]
+                            } else {
+                                fz * (1.0 - 0.1 * w as f64)
+                            },
+                        kappa: kappa * (1.0 + 0.2 * w as f64),
+                        alpha_rad: (alpha_deg - 3.0 * w as f64).to_radians(),
+                        gamma_rad: (1.0 - w as f64).to_radians(),
+                        vx_mps: vx,
+                        mu: if w == 3 { 0.8 * mu } else { mu },
+                    });
+                    for mode in [SlipMode::Combined, SlipMode::Pure] {
+                        let four = Tire::evaluate_four(tires, &inputs, mode);
+                        for w in 0..4 {
+                            let one = tires[w].evaluate(&inputs[w], mode);
+                            let pairs = [
+                                (four[w].fx_n, one.fx_n),
+                                (four[w].fy_n, one.fy_n),
+                                (four[w].fz_n, one.fz_n),
+                                (four[w].mx_nm, one.mx_nm),
+                                (four[w].my_nm, one.my_nm),
+                                (four[w].mz_nm, one.mz_nm),
+                            ];
+                            for (a, b) in pairs {
+                                // Relative to the load (a value that crosses zero keeps the
+                                // absolute error of its terms).
+                                let d = (a - b).abs() / one.fz_n.max(1.0);
+                                assert!(
+                                    d < 1e-14,
+                                    "{file:?} wheel {w} {mode:?} {:?}: {a} vs {b}",
+                                    inputs[w]
+                                );
+                                worst = worst.max(d);
+                                n += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        println!(
+            "{}: {n} values, largest difference {worst:.2e} of the load",
+            file.file_name().unwrap().to_string_lossy()
+        );
+    }
+}
