@@ -110,7 +110,8 @@ pub fn run(
     let mut input = VehicleInput::default();
     let mut command = ActuatorCommand::default();
     let mut outputs = vehicle.outputs(&state, &input, &road);
-    let mut trace = Trace::new();
+    let mut trace =
+        Trace::with_capacity((steps / settings.record_every.max(1) as u64) as usize + 1);
     let mut timing = ControllerTiming::default();
     let mut controller_time = Duration::ZERO;
     let mut ending = Ending::Completed;

@@ -102,8 +102,16 @@ impl Default for Trace {
 impl Trace {
     /// An empty trace with the standard channels.
     pub fn new() -> Self {
+        Self::with_capacity(0)
+    }
+
+    /// An empty trace with room for `samples` samples in every channel (a run that knows its
+    /// length pushes without reallocating).
+    pub fn with_capacity(samples: usize) -> Self {
         let names = channel_names();
-        let columns = vec![Vec::new(); names.len()];
+        let columns = (0..names.len())
+            .map(|_| Vec::with_capacity(samples))
+            .collect();
         Self { names, columns }
     }
 
