@@ -10,8 +10,8 @@
 //! crate with mpmath at 60 digits (`mpmath.chebyfit`), of these functions of `z = u^2`:
 //!
 //! - `atan(u) = u + u z A(z)` on `|u| <= tan(pi/8)` (11 coefficients, fit error 3e-17), after
-//!   `atan(x) = pi/2 - atan(1/x)` for `|x| > 1` and `atan(t) = pi/4 + atan((t - 1)/(t + 1))`
-//!   for `tan(pi/8) < t <= 1`;
+//!   `atan(x) = pi/4 + atan((x - 1)/(x + 1))` for `tan(pi/8) < x <= tan(3 pi/8)` and
+//!   `atan(x) = pi/2 + atan(-1/x)` above (x >= 0; odd);
 //! - `sin(r) = r + r z S(z)`, `cos(r) = 1 - z/2 + z^2 C(z)` on `|r| <= pi/4` (6 coefficients
 //!   each, fit errors 2e-17 and 1e-18), after `r = x - n pi/2` with `pi/2` split in three
 //!   parts (Cody and Waite), so `n pi/2` is exact to 119 bits for `|n| < 2^17`. A vector with
@@ -32,8 +32,9 @@ pub const LANES: usize = 4;
 /// Largest |x| (rad) that [`sin`] reduces itself; beyond it libm is called.
 pub const REDUCTION_LIMIT: f64 = 1e5;
 
-/// `tan(pi/8)`: the second argument reduction of `atan` applies above it.
+/// `tan(pi/8)` and `tan(3 pi/8)`: `atan`'s argument reductions apply above them.
 const TAN_PI_8: f64 = 0.414_213_562_373_095_03;
+const TAN_3PI_8: f64 = 2.414_213_562_373_095;
 /// The rounding error of `FRAC_PI_4` (pi/4 - FRAC_PI_4).
 const FRAC_PI_4_LO: f64 = 3.061_616_997_868_383e-17;
 /// The rounding error of `FRAC_PI_2`.
@@ -165,31 +166,31 @@ mod avx2 {
         x: &[f64; N],
     ) -> [f64; N] {
         let mut out = [0.0; N];
-        // Two vectors per round, interleaved: each is a chain of dependent steps, and two
-        // chains in flight keep the FMA units busy.
+        // Up to ROUND vectors per round, phase by phase: each curve is a chain of dependent
+        // steps, and several chains in flight keep the FMA units busy.
+        const ROUND: usize = 6;
         let mut k = 0;
         while k < N {
-            let two = k + 2 * LANES <= N;
-            // SAFETY: k + 4 <= N (and k + 8 <= N when `two`) for every array.
-            unsafe {
-                let ld = |a: &[f64; N], j: usize| _mm256_loadu_pd(a.as_ptr().add(j));
-                let j = if two { k + LANES } else { k };
-                let (bx0, bx1) = (
-                    _mm256_mul_pd(ld(b, k), ld(x, k)),
-                    _mm256_mul_pd(ld(b, j), ld(x, j)),
-                );
-                let (a0, a1) = atan2_v(bx0, bx1);
-                let (y0, y1) = (
-                    _mm256_fnmadd_pd(ld(e, k), _mm256_sub_pd(bx0, a0), bx0),
-                    _mm256_fnmadd_pd(ld(e, j), _mm256_sub_pd(bx1, a1), bx1),
-                );
-                let (a0, a1) = atan2_v(y0, y1);
-                let s0 = sin_or_libm(_mm256_mul_pd(ld(c, k), a0));
-                let s1 = sin_or_libm(_mm256_mul_pd(ld(c, j), a1));
-                _mm256_storeu_pd(out.as_mut_ptr().add(k), _mm256_mul_pd(ld(d, k), s0));
-                _mm256_storeu_pd(out.as_mut_ptr().add(j), _mm256_mul_pd(ld(d, j), s1));
+            let m = ((N - k) / LANES).min(ROUND);
+            // The lanes of this round: vector v starts at lane k + v * LANES (a round with
+            // fewer than ROUND vectors repeats its last one, and stores it once).
+            let at = |v: usize| k + v.min(m - 1) * LANES;
+            // SAFETY: at(v) + 4 <= N for every array.
+            let ld = |a: &[f64; N], v: usize| unsafe { _mm256_loadu_pd(a.as_ptr().add(at(v))) };
+            let bx: [__m256d; ROUND] = std::array::from_fn(|v| _mm256_mul_pd(ld(b, v), ld(x, v)));
+            let a1 = bx.map(|v| atan_v(v));
+            let y: [__m256d; ROUND] = std::array::from_fn(|v| {
+                _mm256_fnmadd_pd(ld(e, v), _mm256_sub_pd(bx[v], a1[v]), bx[v])
+            });
+            let a2 = y.map(|v| atan_v(v));
+            for (v, &a) in a2.iter().enumerate().take(m) {
+                let s = sin_or_libm(_mm256_mul_pd(ld(c, v), a));
+                // SAFETY: as for the loads.
+                unsafe {
+                    _mm256_storeu_pd(out.as_mut_ptr().add(at(v)), _mm256_mul_pd(ld(d, v), s))
+                };
             }
-            k += if two { 2 * LANES } else { LANES };
+            k += m * LANES;
         }
         out
     }
@@ -211,38 +212,46 @@ mod avx2 {
         sin_v(x)
     }
 
-    /// atan of two vectors, interleaved.
-    #[inline]
-    #[target_feature(enable = "avx2,fma")]
-    fn atan2_v(x0: __m256d, x1: __m256d) -> (__m256d, __m256d) {
-        (atan_v(x0), atan_v(x1))
-    }
-
     #[inline]
     #[target_feature(enable = "avx2,fma")]
     fn atan_v(x: __m256d) -> __m256d {
         let sign_mask = _mm256_set1_pd(-0.0);
         let a = _mm256_andnot_pd(sign_mask, x);
         let one = _mm256_set1_pd(1.0);
-        let big = _mm256_cmp_pd::<_CMP_GT_OQ>(a, one);
-        let t = _mm256_blendv_pd(a, _mm256_div_pd(one, a), big);
-        let mid = _mm256_cmp_pd::<_CMP_GT_OQ>(t, _mm256_set1_pd(TAN_PI_8));
-        let q = _mm256_div_pd(_mm256_sub_pd(t, one), _mm256_add_pd(t, one));
-        let u = _mm256_blendv_pd(t, q, mid);
+        // One division for either reduction: u = a, (a - 1)/(a + 1) or -1/a.
+        let mid = _mm256_cmp_pd::<_CMP_GT_OQ>(a, _mm256_set1_pd(TAN_PI_8));
+        let hi = _mm256_cmp_pd::<_CMP_GT_OQ>(a, _mm256_set1_pd(TAN_3PI_8));
+        let num = _mm256_blendv_pd(a, _mm256_sub_pd(a, one), mid);
+        let num = _mm256_blendv_pd(num, _mm256_set1_pd(-1.0), hi);
+        let den = _mm256_blendv_pd(one, _mm256_add_pd(a, one), mid);
+        let den = _mm256_blendv_pd(den, a, hi);
+        let u = _mm256_div_pd(num, den);
         let z = _mm256_mul_pd(u, u);
-        let mut p = _mm256_set1_pd(ATAN[10]);
-        for k in (0..10).rev() {
-            p = _mm256_fmadd_pd(p, z, _mm256_set1_pd(ATAN[k]));
-        }
+        // The polynomial by Estrin's scheme (a shorter chain than Horner's).
+        let c = |k: usize| _mm256_set1_pd(ATAN[k]);
+        let z2 = _mm256_mul_pd(z, z);
+        let z4 = _mm256_mul_pd(z2, z2);
+        let z8 = _mm256_mul_pd(z4, z4);
+        let p01 = _mm256_fmadd_pd(c(1), z, c(0));
+        let p23 = _mm256_fmadd_pd(c(3), z, c(2));
+        let p45 = _mm256_fmadd_pd(c(5), z, c(4));
+        let p67 = _mm256_fmadd_pd(c(7), z, c(6));
+        let p89 = _mm256_fmadd_pd(c(9), z, c(8));
+        let q0 = _mm256_fmadd_pd(p23, z2, p01);
+        let q1 = _mm256_fmadd_pd(p67, z2, p45);
+        let q2 = _mm256_fmadd_pd(c(10), z2, p89);
+        let p = _mm256_fmadd_pd(q2, z8, _mm256_fmadd_pd(q1, z4, q0));
         let inner = _mm256_fmadd_pd(_mm256_mul_pd(u, z), p, u);
-        let off = _mm256_and_pd(mid, _mm256_set1_pd(FRAC_PI_4));
-        let off_lo = _mm256_and_pd(mid, _mm256_set1_pd(FRAC_PI_4_LO));
-        let small_r = _mm256_add_pd(off, _mm256_add_pd(inner, off_lo));
-        let big_r = _mm256_add_pd(
-            _mm256_sub_pd(_mm256_set1_pd(FRAC_PI_2), off),
-            _mm256_sub_pd(_mm256_sub_pd(_mm256_set1_pd(FRAC_PI_2_LO), off_lo), inner),
-        );
-        let r = _mm256_blendv_pd(small_r, big_r, big);
+        let pick = |lo: f64, high: f64| {
+            _mm256_blendv_pd(
+                _mm256_and_pd(mid, _mm256_set1_pd(lo)),
+                _mm256_set1_pd(high),
+                hi,
+            )
+        };
+        let off = pick(FRAC_PI_4, FRAC_PI_2);
+        let off_lo = pick(FRAC_PI_4_LO, FRAC_PI_2_LO);
+        let r = _mm256_add_pd(off, _mm256_add_pd(inner, off_lo));
         _mm256_or_pd(r, _mm256_and_pd(x, sign_mask))
     }
     #[inline]

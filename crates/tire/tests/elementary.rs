@@ -99,7 +99,7 @@ fn atan_matches_libm_over_all_finite_inputs() {
         "atan, |x| in [1e-300, 1e300]",
         worst(logarithmic(-300, 300, 2_000), atan, f64::atan),
     );
-    // Around the reduction boundaries tan(pi/8) and 1.
+    // Around the reduction boundaries tan(pi/8) and tan(3 pi/8), and at 1.
     let t8 = (std::f64::consts::PI / 8.0).tan();
     check(
         "atan, near tan(pi/8)",
@@ -108,6 +108,11 @@ fn atan_matches_libm_over_all_finite_inputs() {
     check(
         "atan, near 1",
         worst(linear(1.0 - 1e-9, 1.0 + 1e-9, 100_000), atan, f64::atan),
+    );
+    let t38 = (3.0 * std::f64::consts::PI / 8.0).tan();
+    check(
+        "atan, near tan(3 pi/8)",
+        worst(linear(t38 - 1e-9, t38 + 1e-9, 100_000), atan, f64::atan),
     );
     // Every bit pattern is equally likely: all exponents, subnormals included.
     check(
