@@ -111,6 +111,8 @@ pub struct Vehicle {
 #[derive(Clone, Copy, Debug)]
 struct Commands {
     steer_rad: [f64; 4],
+    /// Sine and cosine of each road-wheel angle (once per step, not per stage).
+    steer_sin_cos: [(f64, f64); 4],
     mean_steer_rad: f64,
     drive_nm: [f64; 4],
     brake_nm: [f64; 4],
@@ -442,8 +444,10 @@ impl Vehicle {
         {
             *b = finite_or_zero(command).clamp(0.0, max);
         }
+        let steer_rad = [left, right, 0.0, 0.0];
         Commands {
-            steer_rad: [left, right, 0.0, 0.0],
+            steer_rad,
+            steer_sin_cos: steer_rad.map(f64::sin_cos),
             mean_steer_rad: mean,
             drive_nm: drive,
             brake_nm: brake,
@@ -541,7 +545,7 @@ impl Vehicle {
         for i in 0..4 {
             let tire = &self.tires[i];
             let (xi, yi) = d.position_m[i];
-            let (sin_d, cos_d) = cmd.steer_rad[i].sin_cos();
+            let (sin_d, cos_d) = cmd.steer_sin_cos[i];
             let vbx = s.vx_mps - s.yaw_rate_radps * yi;
             let vby = s.vy_mps + s.yaw_rate_radps * xi;
             let vcx = vbx * cos_d + vby * sin_d;
