@@ -18,7 +18,7 @@
 //! The trail and the residual moment fade at low speed (mfeval's reduction) and change sign
 //! when rolling backwards (cos(alpha') = sgn(Vx) cos(alpha), eq. 4.E6).
 
-use super::magic::{magic_cosine, nonzero, sgn0, sgn1, EPS};
+use super::magic::{cos_atan, magic_cosine, nonzero, sgn0, sgn1, EPS};
 use super::params::{coefficients, Family, General, Load};
 use crate::tir::TirFile;
 use crate::TireError;
@@ -194,7 +194,8 @@ impl Aligning {
                 (eq(alpha_r), eq(alpha_t), s * fx)
             }
         };
-        let mzr = dr * (br * alpha_r_eq).atan().cos() * i.w;
+        // cos(atan(x)) = 1 / sqrt(1 + x^2), without the two transcendental calls.
+        let mzr = dr * cos_atan(br * alpha_r_eq) * i.w;
         let t = dt * magic_cosine(ct, bt, et, alpha_t_eq) * i.cos_alpha_prime * general.lfzo * i.w;
         -t * i.fy_trail + mzr + s_fx
     }
