@@ -15,13 +15,15 @@
 //! - `sin(r) = r + r z S(z)`, `cos(r) = 1 - z/2 + z^2 C(z)` on `|r| <= pi/4` (6 coefficients
 //!   each, fit errors 2e-17 and 1e-18), after `r = x - n pi/2` with `pi/2` split in three
 //!   parts (Cody and Waite), so `n pi/2` is exact to 119 bits for `|n| < 2^17`. A vector with
-//!   a lane beyond [`REDUCTION_LIMIT`] (or infinite) is handed to libm.
+//!   a lane beyond [`REDUCTION_LIMIT`] (or infinite) is handed to libm; `tan = sin / cos`;
+//! - the Magic Formula in its sine form ([`magic_sine`]) and cosine form ([`magic_cosine`])
+//!   from these.
 //!
 //! The vector code runs where the CPU has AVX2 and FMA (checked at run time, once per call);
 //! elsewhere every lane calls libm. Accuracy, measured by the dense-grid test
 //! `tests/elementary.rs` over every input range the models use and beyond (all finite inputs
-//! for `atan`, |x| <= 1e5 for `sin`, the multiples of pi/2 included): within a few 1e-16
-//! relative of libm (the bound for the tire results not to move is 1e-12). NaN gives NaN,
+//! for `atan`, |x| <= 1e5 for `sin`, `cos`, `tan`, the multiples of pi/2 included): within a
+//! few 1e-16 relative of libm (the bound for the tire results not to move is 1e-12). NaN gives NaN,
 //! `atan(+-inf) = +-pi/2`.
 
 use std::f64::consts::{FRAC_2_PI, FRAC_PI_2, FRAC_PI_4};
@@ -92,13 +94,41 @@ pub fn atan<const N: usize>(x: &[f64; N]) -> [f64; N] {
 
 /// `sin` of every lane, argument in rad.
 pub fn sin<const N: usize>(x: &[f64; N]) -> [f64; N] {
+    trig::<N, SIN_OF>(x)
+}
+
+/// `cos` of every lane, argument in rad.
+pub fn cos<const N: usize>(x: &[f64; N]) -> [f64; N] {
+    trig::<N, COS_OF>(x)
+}
+
+/// `tan` of every lane, argument in rad.
+pub fn tan<const N: usize>(x: &[f64; N]) -> [f64; N] {
+    trig::<N, TAN_OF>(x)
+}
+
+/// Which trigonometric function [`trig`] computes.
+const SIN_OF: u8 = 0;
+const COS_OF: u8 = 1;
+const TAN_OF: u8 = 2;
+
+/// libm's function for `F`.
+fn libm_trig<const F: u8>(x: f64) -> f64 {
+    match F {
+        SIN_OF => x.sin(),
+        COS_OF => x.cos(),
+        _ => x.tan(),
+    }
+}
+
+fn trig<const N: usize, const F: u8>(x: &[f64; N]) -> [f64; N] {
     const { assert!(N.is_multiple_of(LANES)) };
     #[cfg(target_arch = "x86_64")]
     if avx2_fma() {
         // SAFETY: as in `atan`.
-        return unsafe { avx2::sin(x) };
+        return unsafe { avx2::trig::<N, F>(x) };
     }
-    x.map(f64::sin)
+    x.map(libm_trig::<F>)
 }
 
 /// The Magic Formula `d sin(c atan(b x - e (b x - atan(b x))))` of every lane (Pacejka,
@@ -114,9 +144,26 @@ pub fn magic_sine<const N: usize>(
     #[cfg(target_arch = "x86_64")]
     if avx2_fma() {
         // SAFETY: as in `atan`.
-        return unsafe { avx2::magic_sine(d, c, b, e, x) };
+        return unsafe { avx2::magic::<N, SIN_OF>(d, c, b, e, x) };
     }
     std::array::from_fn(|l| crate::mf::magic_sine(d[l], c[l], b[l], e[l], x[l]))
+}
+
+/// The Magic Formula's cosine form `cos(c atan(b x - e (b x - atan(b x))))` of every lane
+/// (the combined-slip weights and the pneumatic trail, Pacejka eqs. 4.E33, 4.E51).
+pub fn magic_cosine<const N: usize>(
+    c: &[f64; N],
+    b: &[f64; N],
+    e: &[f64; N],
+    x: &[f64; N],
+) -> [f64; N] {
+    const { assert!(N.is_multiple_of(LANES)) };
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        // SAFETY: as in `atan`.
+        return unsafe { avx2::magic::<N, COS_OF>(&[1.0; N], c, b, e, x) };
+    }
+    std::array::from_fn(|l| crate::mf::magic_cosine(c[l], b[l], e[l], x[l]))
 }
 
 /// Does the CPU have AVX2 and FMA (std caches the answer).
@@ -138,10 +185,10 @@ mod avx2 {
         map_vectors(x, |v| atan_v(v))
     }
 
-    /// sin of each lane.
+    /// sin, cos or tan (`F`) of each lane.
     #[target_feature(enable = "avx2,fma")]
-    pub(super) fn sin<const N: usize>(x: &[f64; N]) -> [f64; N] {
-        map_vectors(x, |v| sin_or_libm(v))
+    pub(super) fn trig<const N: usize, const F: u8>(x: &[f64; N]) -> [f64; N] {
+        map_vectors(x, |v| trig_or_libm::<F>(v))
     }
 
     /// `f` of each vector of four lanes.
@@ -156,9 +203,9 @@ mod avx2 {
         out
     }
 
-    /// The Magic Formula of each lane.
+    /// The Magic Formula of each lane: `d sin(...)` (`F` = SIN_OF) or `d cos(...)` (COS_OF).
     #[target_feature(enable = "avx2,fma")]
-    pub(super) fn magic_sine<const N: usize>(
+    pub(super) fn magic<const N: usize, const F: u8>(
         d: &[f64; N],
         c: &[f64; N],
         b: &[f64; N],
@@ -184,7 +231,7 @@ mod avx2 {
             });
             let a2 = y.map(|v| atan_v(v));
             for (v, &a) in a2.iter().enumerate().take(m) {
-                let s = sin_or_libm(_mm256_mul_pd(ld(c, v), a));
+                let s = trig_or_libm::<F>(_mm256_mul_pd(ld(c, v), a));
                 // SAFETY: as for the loads.
                 unsafe {
                     _mm256_storeu_pd(out.as_mut_ptr().add(at(v)), _mm256_mul_pd(ld(d, v), s))
@@ -195,21 +242,22 @@ mod avx2 {
         out
     }
 
-    /// sin of four lanes; libm for all four when one is beyond the reduction limit.
+    /// sin, cos or tan (`F`) of four lanes; libm for all four when one is beyond the
+    /// reduction limit.
     #[inline]
     #[target_feature(enable = "avx2,fma")]
-    fn sin_or_libm(x: __m256d) -> __m256d {
+    fn trig_or_libm<const F: u8>(x: __m256d) -> __m256d {
         let abs = _mm256_andnot_pd(_mm256_set1_pd(-0.0), x);
         let far = _mm256_cmp_pd::<_CMP_GT_OQ>(abs, _mm256_set1_pd(REDUCTION_LIMIT));
         if _mm256_movemask_pd(far) != 0 {
             let mut v = [0.0; LANES];
             // SAFETY: v holds four f64.
             unsafe { _mm256_storeu_pd(v.as_mut_ptr(), x) };
-            let v = v.map(f64::sin);
+            let v = v.map(libm_trig::<F>);
             // SAFETY: as above.
             return unsafe { _mm256_loadu_pd(v.as_ptr()) };
         }
-        sin_v(x)
+        trig_v::<F>(x)
     }
 
     #[inline]
@@ -256,7 +304,7 @@ mod avx2 {
     }
     #[inline]
     #[target_feature(enable = "avx2,fma")]
-    fn sin_v(x: __m256d) -> __m256d {
+    fn trig_v<const F: u8>(x: __m256d) -> __m256d {
         let n = _mm256_round_pd::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(
             _mm256_mul_pd(x, _mm256_set1_pd(FRAC_2_PI)),
         );
@@ -276,12 +324,23 @@ mod avx2 {
             pc,
             _mm256_fnmadd_pd(_mm256_set1_pd(0.5), z, _mm256_set1_pd(1.0)),
         );
-        let ni = _mm256_cvtpd_epi32(n);
-        let ni = _mm256_cvtepi32_epi64(ni);
+        // The quadrant n (cos(x) = sin(x + pi/2): quadrant n + 1).
+        let ni = _mm256_cvtepi32_epi64(_mm256_cvtpd_epi32(n));
+        let ni = if F == COS_OF {
+            _mm256_add_epi64(ni, _mm256_set1_epi64x(1))
+        } else {
+            ni
+        };
         let odd = _mm256_castsi256_pd(_mm256_cmpeq_epi64(
             _mm256_and_si256(ni, _mm256_set1_epi64x(1)),
             _mm256_set1_epi64x(1),
         ));
+        if F == TAN_OF {
+            // tan = s / c in even quadrants, -c / s in odd ones.
+            let num = _mm256_blendv_pd(s, _mm256_xor_pd(c, _mm256_set1_pd(-0.0)), odd);
+            let den = _mm256_blendv_pd(c, s, odd);
+            return _mm256_div_pd(num, den);
+        }
         let neg = _mm256_castsi256_pd(_mm256_slli_epi64::<62>(_mm256_and_si256(
             ni,
             _mm256_set1_epi64x(2),

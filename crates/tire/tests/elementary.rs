@@ -13,6 +13,20 @@ fn atan(x: f64) -> f64 {
 fn sin(x: f64) -> f64 {
     elementary::sin(&[x, 0.5 * x, -x, x])[0]
 }
+fn cos(x: f64) -> f64 {
+    elementary::cos(&[-x, x, 0.5 * x, x])[1]
+}
+fn tan(x: f64) -> f64 {
+    elementary::tan(&[x, x, x, 3.0 * x])[2]
+}
+fn magic_cos(x: f64) -> f64 {
+    let (c, b, e) = ([1.1; 4], [8.0; 4], [0.6, -0.5, 0.6, -0.5]);
+    elementary::magic_cosine(&c, &b, &e, &[x; 4])[3]
+}
+fn magic_cos_libm(x: f64) -> f64 {
+    let (bx, e) = (8.0 * x, -0.5);
+    (1.1 * (bx - e * (bx - bx.atan())).atan()).cos()
+}
 fn magic(x: f64) -> f64 {
     let (d, c, b, e) = (
         [4000.0; 8],
@@ -135,38 +149,46 @@ fn near_multiples_of_half_pi() -> impl Iterator<Item = f64> {
 }
 
 #[test]
-fn sin_matches_libm_within_the_reduction_limit() {
-    // The Magic Formula's C atan(...) arguments, densely.
-    check(
-        "sin, [-10, 10]",
-        worst(linear(-10.0, 10.0, 1_000_000), sin, f64::sin),
-    );
-    check(
-        "sin, |x| in [1e-300, 1e5]",
-        worst(logarithmic(-300, 5, 2_000), sin, f64::sin),
-    );
-    check(
-        "sin, near k pi/2",
-        worst(near_multiples_of_half_pi(), sin, f64::sin),
-    );
-    check(
-        "sin, random in [-1e5, 1e5]",
-        worst(
-            random(500_000, |b| {
-                (b >> 11) as f64 / (1u64 << 53) as f64 * 2e5 - 1e5
-            }),
-            sin,
-            f64::sin,
-        ),
-    );
-    // Beyond the limit libm is called: identical.
-    let far = worst(
-        logarithmic(5, 300, 200).filter(|x| x.abs() > REDUCTION_LIMIT),
-        sin,
-        f64::sin,
-    );
-    assert_eq!(far.0, 0.0, "sin beyond the reduction limit");
-    assert!(sin(f64::INFINITY).is_nan() && sin(f64::NAN).is_nan());
+fn sin_cos_tan_match_libm_within_the_reduction_limit() {
+    type Pair = (&'static str, fn(f64) -> f64, fn(f64) -> f64);
+    let fns: [Pair; 3] = [
+        ("sin", sin, f64::sin),
+        ("cos", cos, f64::cos),
+        ("tan", tan, f64::tan),
+    ];
+    for (name, ours, libm) in fns {
+        // The Magic Formula's C atan(...) arguments and the slip angles, densely.
+        check(
+            &format!("{name}, [-10, 10]"),
+            worst(linear(-10.0, 10.0, 1_000_000), ours, libm),
+        );
+        check(
+            &format!("{name}, |x| in [1e-300, 1e5]"),
+            worst(logarithmic(-300, 5, 2_000), ours, libm),
+        );
+        check(
+            &format!("{name}, near k pi/2"),
+            worst(near_multiples_of_half_pi(), ours, libm),
+        );
+        check(
+            &format!("{name}, random in [-1e5, 1e5]"),
+            worst(
+                random(500_000, |b| {
+                    (b >> 11) as f64 / (1u64 << 53) as f64 * 2e5 - 1e5
+                }),
+                ours,
+                libm,
+            ),
+        );
+        // Beyond the limit libm is called: identical.
+        let far = worst(
+            logarithmic(5, 300, 200).filter(|x| x.abs() > REDUCTION_LIMIT),
+            ours,
+            libm,
+        );
+        assert_eq!(far.0, 0.0, "{name} beyond the reduction limit");
+        assert!(ours(f64::INFINITY).is_nan() && ours(f64::NAN).is_nan());
+    }
 }
 
 #[test]
@@ -186,6 +208,14 @@ fn the_magic_formula_matches_libm() {
     check(
         "magic formula, x in [-2, 2]",
         worst(linear(-2.0, 2.0, 400_000), magic, magic_libm),
+    );
+    // The cosine form crosses zero where its argument passes pi/2: there the last bit of the
+    // argument decides the value for libm as for the lanes, so it is compared to its scale,
+    // 1 (the value's bound).
+    let scaled = |x: f64| magic_cos(x) - magic_cos_libm(x) + 1.0;
+    check(
+        "magic formula, cosine form, x in [-2, 2], difference over 1",
+        worst(linear(-2.0, 2.0, 400_000), scaled, |_| 1.0),
     );
     check(
         "magic formula, |x| in [1e-12, 1e6]",
