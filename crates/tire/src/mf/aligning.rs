@@ -79,7 +79,7 @@ pub(crate) struct Aligning {
     residual_pressure: f64,
 }
 
-/// What the aligning moment needs from the rest of an evaluation.
+/// What the aligning moment needs from the pure-slip curves and the inputs.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct AligningInput<'a> {
     /// Load state.
@@ -90,10 +90,6 @@ pub(crate) struct AligningInput<'a> {
     pub(crate) kappa: f64,
     /// Camber, rad.
     pub(crate) gamma: f64,
-    /// cos(alpha') = sgn(Vx) cos(alpha) (eq. 4.E6).
-    pub(crate) cos_alpha_prime: f64,
-    /// Low-speed fade of the trail and the residual moment.
-    pub(crate) w: f64,
     /// Road friction multiplier (> 0).
     pub(crate) mu: f64,
     /// Cornering stiffness Kya at the actual camber, N/rad.
@@ -104,11 +100,81 @@ pub(crate) struct AligningInput<'a> {
     pub(crate) svy: f64,
     /// By Cy of Fy0 at the actual camber (for Br, eq. 4.E45).
     pub(crate) by_cy: f64,
-    /// The lateral force the pneumatic trail multiplies, N.
-    pub(crate) fy_trail: f64,
-    /// Combined slip: (Kxk, Fx, Fy) for the equivalent slip angles and s Fx; `None` for pure
-    /// slip (Mz0 of eq. 4.E31).
-    pub(crate) combined: Option<(f64, f64, f64)>,
+    /// Combined slip: Kxk, for the equivalent slip angles; `None` for pure slip (Mz0 of eq.
+    /// 4.E31).
+    pub(crate) kxk: Option<f64>,
+}
+
+/// The aligning moment's terms before its transcendental functions: what
+/// [`Aligning::stage`] computes, and what the functions of its angles
+/// ([`TrailAngles`]) and [`Aligning::moment`] complete.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct TrailStage {
+    /// Slip angles of the residual moment and of the trail, rad (eqs. 4.E37, 4.E38).
+    pub(crate) alpha_r: f64,
+    pub(crate) alpha_t: f64,
+    /// Trail factors Bt, Ct, Dt.
+    pub(crate) bt: f64,
+    pub(crate) ct: f64,
+    dt: f64,
+    /// Et = min(e0 (1 + e1 atan(Bt Ct alpha_t)), 1) (eq. 4.E44).
+    e0: f64,
+    e1: f64,
+    /// Residual moment factors Br, and Dr without cos(alpha').
+    br: f64,
+    dr: f64,
+    /// Combined slip: (Kxk kappa / Kya')^2 of the equivalent slip angles (eqs. A54, A55).
+    pub(crate) r2: Option<f64>,
+    /// Moment arm of Fx: s = s0 + s1 Fy, m (eq. A56).
+    s0: f64,
+    s1: f64,
+}
+
+impl TrailStage {
+    /// Et from `atan(Bt Ct alpha_t)`.
+    #[inline]
+    pub(crate) fn et(&self, atan_bct: f64) -> f64 {
+        (self.e0 * (1.0 + self.e1 * atan_bct)).min(1.0)
+    }
+
+    /// Combined slip: the arguments `sqrt(tan^2(alpha) + r2)` whose atan (signed as alpha)
+    /// are the equivalent slip angles, from `tan(alpha_r)`, `tan(alpha_t)`.
+    #[inline]
+    pub(crate) fn equivalent_arguments(&self, tan_r: f64, tan_t: f64) -> Option<(f64, f64)> {
+        self.r2
+            .map(|r2| ((tan_r * tan_r + r2).sqrt(), (tan_t * tan_t + r2).sqrt()))
+    }
+
+    /// The equivalent slip angles from the atan of [`TrailStage::equivalent_arguments`]
+    /// (the slip angles themselves in pure slip).
+    #[inline]
+    pub(crate) fn equivalent(&self, atans: Option<(f64, f64)>) -> (f64, f64) {
+        match atans {
+            Some((r, t)) => (r * sgn0(self.alpha_r), t * sgn0(self.alpha_t)),
+            None => (self.alpha_r, self.alpha_t),
+        }
+    }
+
+    /// The angles one after another with libm (one evaluation).
+    #[inline]
+    pub(crate) fn angles(&self) -> TrailAngles {
+        let et = self.et((self.bt * self.ct * self.alpha_t).atan());
+        let args = self.equivalent_arguments(self.alpha_r.tan(), self.alpha_t.tan());
+        let (alpha_r_eq, alpha_t_eq) = self.equivalent(args.map(|(r, t)| (r.atan(), t.atan())));
+        TrailAngles {
+            alpha_r_eq,
+            trail_cosine: magic_cosine(self.ct, self.bt, et, alpha_t_eq),
+        }
+    }
+}
+
+/// The transcendental values of the aligning moment.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct TrailAngles {
+    /// Equivalent slip angle of the residual moment, rad.
+    pub(crate) alpha_r_eq: f64,
+    /// `cos(Ct atan(Bt at - Et (Bt at - atan(Bt at))))` at the equivalent trail slip angle.
+    pub(crate) trail_cosine: f64,
 }
 
 impl Aligning {
@@ -139,9 +205,15 @@ impl Aligning {
         self.residual_pressure = 1.0 + self.k.ppz2 * dpi;
     }
 
-    /// Self-aligning moment Mz, N m (in the file's convention; ISO-W for TNO files).
+    /// The moment's terms before its transcendental functions.
     #[inline]
-    pub(crate) fn moment(&self, general: &General, lmuy: f64, lky: f64, i: &AligningInput) -> f64 {
+    pub(crate) fn stage(
+        &self,
+        general: &General,
+        lmuy: f64,
+        lky: f64,
+        i: &AligningInput,
+    ) -> TrailStage {
         let k = &self.k;
         let fz = i.load.fz;
         let dfz = i.load.dfz;
@@ -150,26 +222,17 @@ impl Aligning {
         // Shifts (eqs. 4.E34-4.E38).
         let sht = k.qhz1 + k.qhz2 * dfz + (k.qhz3 + k.qhz4 * dfz) * gz;
         let kya_prime = nonzero(i.kya + EPS * sgn1(i.kya), EPS);
-        let alpha_r = i.alpha + i.shy + i.svy / kya_prime;
-        let alpha_t = i.alpha + sht;
         // Trail (eqs. A58, 4.E41, A60, 4.E44).
         let bt = (k.qbz1 + k.qbz2 * dfz + k.qbz3 * dfz * dfz)
             * (1.0 + k.qbz4 * gz + k.qbz5 * gz.abs())
             * lky
             / lmuy_star;
-        let ct = k.qcz1;
         let dt = (k.qdz1 + k.qdz2 * dfz)
             * self.trail_pressure
             * (1.0 + k.qdz3 * gz + k.qdz4 * gz * gz)
             * fz
             * (general.r0 / general.fz0)
             * k.ltr;
-        let et = ((k.qez1 + k.qez2 * dfz + k.qez3 * dfz * dfz)
-            * (1.0
-                + (k.qez4 + k.qez5 * gz)
-                    * std::f64::consts::FRAC_2_PI
-                    * (bt * ct * alpha_t).atan()))
-        .min(1.0);
         // Residual moment (eqs. 4.E45-4.E47).
         let br = k.qbz9 * lky / lmuy_star + k.qbz10 * i.by_cy;
         let dr = fz
@@ -179,24 +242,47 @@ impl Aligning {
                     + (k.qdz10 + k.qdz11 * dfz) * gz.abs())
                     * gz
                     * k.lkzc)
-            * lmuy_star
-            * i.cos_alpha_prime;
-        // Equivalent slip angles and the moment arm of Fx (eqs. A54-A56).
-        let (alpha_r_eq, alpha_t_eq, s_fx) = match i.combined {
-            None => (alpha_r, alpha_t, 0.0),
-            Some((kxk, fx, fy)) => {
+            * lmuy_star;
+        let s_scale = general.r0 * k.ls;
+        TrailStage {
+            alpha_r: i.alpha + i.shy + i.svy / kya_prime,
+            alpha_t: i.alpha + sht,
+            bt,
+            ct: k.qcz1,
+            dt,
+            e0: k.qez1 + k.qez2 * dfz + k.qez3 * dfz * dfz,
+            e1: (k.qez4 + k.qez5 * gz) * std::f64::consts::FRAC_2_PI,
+            br,
+            dr,
+            r2: i.kxk.map(|kxk| {
                 let ratio = kxk / kya_prime * i.kappa;
-                let r2 = ratio * ratio;
-                let eq = |a: f64| (a.tan().powi(2) + r2).sqrt().atan() * sgn0(a);
-                let s = general.r0
-                    * (k.ssz1 + k.ssz2 * (fy / general.fnomin) + (k.ssz3 + k.ssz4 * dfz) * gz)
-                    * k.ls;
-                (eq(alpha_r), eq(alpha_t), s * fx)
-            }
-        };
+                ratio * ratio
+            }),
+            s0: s_scale * (k.ssz1 + (k.ssz3 + k.ssz4 * dfz) * gz),
+            s1: s_scale * k.ssz2 / general.fnomin,
+        }
+    }
+
+    /// Self-aligning moment Mz, N m (in the file's convention; ISO-W for TNO files), from
+    /// the stage, its angles, cos(alpha') = sgn(Vx) cos(alpha) (eq. 4.E6), the low-speed
+    /// fade `w`, the lateral force the pneumatic trail multiplies, N, and in combined slip
+    /// (Fx, Fy), N (for s Fx).
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn moment(
+        &self,
+        general: &General,
+        st: &TrailStage,
+        angles: &TrailAngles,
+        cos_alpha_prime: f64,
+        w: f64,
+        fy_trail: f64,
+        combined: Option<(f64, f64)>,
+    ) -> f64 {
+        let s_fx = combined.map_or(0.0, |(fx, fy)| (st.s0 + st.s1 * fy) * fx);
         // cos(atan(x)) = 1 / sqrt(1 + x^2), without the two transcendental calls.
-        let mzr = dr * cos_atan(br * alpha_r_eq) * i.w;
-        let t = dt * magic_cosine(ct, bt, et, alpha_t_eq) * i.cos_alpha_prime * general.lfzo * i.w;
-        -t * i.fy_trail + mzr + s_fx
+        let mzr = st.dr * cos_alpha_prime * cos_atan(st.br * angles.alpha_r_eq) * w;
+        let t = st.dt * angles.trail_cosine * cos_alpha_prime * general.lfzo * w;
+        -t * fy_trail + mzr + s_fx
     }
 }

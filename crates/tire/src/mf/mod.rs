@@ -73,7 +73,7 @@ mod params;
 mod relaxation;
 mod rolling_radius;
 
-use self::aligning::{Aligning, AligningInput};
+use self::aligning::{Aligning, AligningInput, TrailAngles, TrailStage};
 use self::lateral::Lateral;
 use self::lateral::PureLateral;
 use self::longitudinal::Longitudinal;
@@ -332,16 +332,24 @@ impl MagicFormula {
         match self.prepare(input, mode) {
             Prepared::Done(forces) => forces,
             Prepared::Slips(stage) => {
-                let values = stage.pure.as_ref().map_or([0.0; PURE_CURVES], |p| {
-                    std::array::from_fn(|j| {
-                        if p.needed[j] {
-                            p.points[j].value()
-                        } else {
-                            0.0
-                        }
-                    })
-                });
-                self.finish(&stage, &values, mode)
+                let (values, angles) = match &stage.pure {
+                    Some(p) => (
+                        std::array::from_fn(|j| {
+                            if p.needed[j] {
+                                p.points[j].value()
+                            } else {
+                                0.0
+                            }
+                        }),
+                        Angles {
+                            tan_alpha: stage.alpha.tan(),
+                            cos_alpha: stage.alpha.cos(),
+                            trail: p.trail.angles(),
+                        },
+                    ),
+                    None => ([0.0; PURE_CURVES], Angles::default()),
+                };
+                self.finish(&stage, &values, &angles, mode)
             }
         }
     }
@@ -387,7 +395,26 @@ impl MagicFormula {
             } else {
                 CurvePoint::default()
             };
+            let (lmuy, lky) = self.lateral.lmuy_lky();
+            let trail = self.aligning.stage(
+                g,
+                lmuy,
+                lky,
+                &AligningInput {
+                    load: &load,
+                    alpha,
+                    kappa,
+                    gamma,
+                    mu,
+                    kya: py.kya,
+                    shy: py.sh,
+                    svy: py.sv,
+                    by_cy: py.b * py.c,
+                    kxk: (mode == SlipMode::Combined).then_some(px.kxk),
+                },
+            );
             PureSlip {
+                trail,
                 points: [
                     px.point(kappa),
                     py.point(alpha),
@@ -407,7 +434,6 @@ impl MagicFormula {
             alpha,
             gamma,
             vx,
-            mu,
             w,
             pure,
         })
@@ -416,9 +442,15 @@ impl MagicFormula {
     /// The forces from the pure-slip curves' values (in the order of [`PureSlip::points`];
     /// those not needed are not read).
     #[inline]
-    fn finish(&self, st: &SlipStage, values: &[f64; PURE_CURVES], mode: SlipMode) -> TireForces {
+    fn finish(
+        &self,
+        st: &SlipStage,
+        values: &[f64; PURE_CURVES],
+        angles: &Angles,
+        mode: SlipMode,
+    ) -> TireForces {
         let (fx, fy, mz) = match &st.pure {
-            Some(pure) => self.friction_forces(st, pure, values, mode),
+            Some(pure) => self.friction_forces(st, pure, values, angles, mode),
             None => (0.0, 0.0, 0.0),
         };
         let mut forces = TireForces {
@@ -476,6 +508,7 @@ impl MagicFormula {
         }
         // Pad the lanes to whole vectors of the lane functions.
         let y = crate::elementary::magic_sine(&pad(d), &pad(c), &pad(b), &pad(e), &pad(x));
+        let angles = Self::angles_four(&prepared);
         let mut out = [TireForces::ZERO; 4];
         for w in 0..4 {
             out[w] = match &prepared[w] {
@@ -485,7 +518,7 @@ impl MagicFormula {
                     for j in 0..PURE_CURVES {
                         values[j] = y[w * PURE_CURVES + j] + sv[w * PURE_CURVES + j];
                     }
-                    tires[w].finish(stage, &values, mode)
+                    tires[w].finish(stage, &values, &angles[w], mode)
                 }
             };
             if tires[w].mirrored {
@@ -493,6 +526,59 @@ impl MagicFormula {
             }
         }
         out
+    }
+
+    /// The [`Angles`] of four evaluations, their functions as lanes, in three rounds: tan of
+    /// the slip angles, cos(alpha), atan(Bt Ct alpha_t); the equivalent slip angles' atan;
+    /// the trail's cosine curve. (Wheels without friction get zeros, not read.)
+    fn angles_four(prepared: &[Prepared; 4]) -> [Angles; 4] {
+        use crate::elementary::{atan, cos, magic_cosine, tan};
+        let stage = |w: usize| match &prepared[w] {
+            Prepared::Slips(SlipStage {
+                alpha,
+                pure: Some(p),
+                ..
+            }) => Some((*alpha, &p.trail)),
+            _ => None,
+        };
+        let mut slip = [0.0; 12];
+        let mut alpha = [0.0; 4];
+        let mut bct = [0.0; 4];
+        for w in 0..4 {
+            if let Some((a, t)) = stage(w) {
+                (slip[w], slip[4 + w], slip[8 + w]) = (a, t.alpha_r, t.alpha_t);
+                alpha[w] = a;
+                bct[w] = t.bt * t.ct * t.alpha_t;
+            }
+        }
+        let (tans, coss, atan_bct) = (tan(&slip), cos(&alpha), atan(&bct));
+        let mut args = [0.0; 8];
+        for w in 0..4 {
+            if let Some((_, t)) = stage(w) {
+                if let Some((r, tt)) = t.equivalent_arguments(tans[4 + w], tans[8 + w]) {
+                    (args[w], args[4 + w]) = (r, tt);
+                }
+            }
+        }
+        let eq = atan(&args);
+        let (mut ct, mut bt, mut et, mut at_eq) = ([0.0; 4], [0.0; 4], [0.0; 4], [0.0; 4]);
+        let mut ar_eq = [0.0; 4];
+        for w in 0..4 {
+            if let Some((_, t)) = stage(w) {
+                let atans = t.r2.map(|_| (eq[w], eq[4 + w]));
+                (ar_eq[w], at_eq[w]) = t.equivalent(atans);
+                (ct[w], bt[w], et[w]) = (t.ct, t.bt, t.et(atan_bct[w]));
+            }
+        }
+        let trail = magic_cosine(&ct, &bt, &et, &at_eq);
+        std::array::from_fn(|w| Angles {
+            tan_alpha: tans[w],
+            cos_alpha: coss[w],
+            trail: TrailAngles {
+                alpha_r_eq: ar_eq[w],
+                trail_cosine: trail[w],
+            },
+        })
     }
 
     /// Fx, Fy, Mz (N, N, N m) for slips in the file's convention and `mu` > 0, from the
@@ -503,6 +589,7 @@ impl MagicFormula {
         st: &SlipStage,
         pure: &PureSlip,
         values: &[f64; PURE_CURVES],
+        angles: &Angles,
         mode: SlipMode,
     ) -> (f64, f64, f64) {
         let g = &self.general;
@@ -512,7 +599,6 @@ impl MagicFormula {
             alpha,
             gamma,
             vx,
-            mu,
             w,
             ..
         } = *st;
@@ -526,7 +612,7 @@ impl MagicFormula {
                 let ellipse = if self.fx_ellipse || self.fy_ellipse {
                     Some(friction_ellipse(
                         kappa,
-                        alpha.tan(),
+                        angles.tan_alpha,
                         &PureSlipForces {
                             fx0_n: fx0,
                             fy0_n: fy0,
@@ -571,26 +657,14 @@ impl MagicFormula {
                 gyk * fy0_flat
             }
         };
-        let (lmuy, lky) = self.lateral.lmuy_lky();
         let mz = self.aligning.moment(
             g,
-            lmuy,
-            lky,
-            &AligningInput {
-                load,
-                alpha,
-                kappa,
-                gamma,
-                cos_alpha_prime: sgn1(vx) * alpha.cos(),
-                w,
-                mu,
-                kya: py.kya,
-                shy: py.sh,
-                svy: py.sv,
-                by_cy: py.b * py.c,
-                fy_trail,
-                combined,
-            },
+            &pure.trail,
+            &angles.trail,
+            sgn1(vx) * angles.cos_alpha,
+            w,
+            fy_trail,
+            combined.map(|(_, fx, fy)| (fx, fy)),
         );
         (fx, fy, mz)
     }
@@ -646,15 +720,25 @@ struct SlipStage {
     alpha: f64,
     gamma: f64,
     vx: f64,
-    mu: f64,
     /// Low-speed fade.
     w: f64,
     /// None when there is no friction.
     pure: Option<PureSlip>,
 }
 
+/// The transcendental values of an evaluation besides its curves: of the slip angle (the
+/// friction ellipse's direction, cos(alpha')) and of the aligning moment.
+#[derive(Clone, Copy, Debug, Default)]
+struct Angles {
+    tan_alpha: f64,
+    cos_alpha: f64,
+    trail: TrailAngles,
+}
+
 /// The pure-slip constants and the curve points of [`PURE_CURVES`].
 struct PureSlip {
+    /// The aligning moment before its transcendental functions.
+    trail: TrailStage,
     px: PureLongitudinal,
     py: PureLateral,
     points: [CurvePoint; PURE_CURVES],
