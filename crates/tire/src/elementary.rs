@@ -219,23 +219,38 @@ mod avx2 {
         let mut k = 0;
         while k < N {
             let m = ((N - k) / LANES).min(ROUND);
-            // The lanes of this round: vector v starts at lane k + v * LANES (a round with
-            // fewer than ROUND vectors repeats its last one, and stores it once).
-            let at = |v: usize| k + v.min(m - 1) * LANES;
-            // SAFETY: at(v) + 4 <= N for every array.
-            let ld = |a: &[f64; N], v: usize| unsafe { _mm256_loadu_pd(a.as_ptr().add(at(v))) };
-            let bx: [__m256d; ROUND] = std::array::from_fn(|v| _mm256_mul_pd(ld(b, v), ld(x, v)));
-            let a1 = bx.map(|v| atan_v(v));
-            let y: [__m256d; ROUND] = std::array::from_fn(|v| {
-                _mm256_fnmadd_pd(ld(e, v), _mm256_sub_pd(bx[v], a1[v]), bx[v])
-            });
-            let a2 = y.map(|v| atan_v(v));
-            for (v, &a) in a2.iter().enumerate().take(m) {
-                let s = trig_or_libm::<F>(_mm256_mul_pd(ld(c, v), a));
-                // SAFETY: as for the loads.
-                unsafe {
-                    _mm256_storeu_pd(out.as_mut_ptr().add(at(v)), _mm256_mul_pd(ld(d, v), s))
+            // The lanes of this round: vector v starts at lane at[v] (a round with fewer than
+            // ROUND vectors repeats its last one, and stores it once).
+            let mut at = [0; ROUND];
+            for (v, a) in at.iter_mut().enumerate() {
+                *a = k + v.min(m - 1) * LANES;
+            }
+            // SAFETY (every load and store): at[v] + 4 <= N for every array.
+            let mut bx = [_mm256_setzero_pd(); ROUND];
+            for v in 0..ROUND {
+                let (bv, xv) = unsafe {
+                    (
+                        _mm256_loadu_pd(b.as_ptr().add(at[v])),
+                        _mm256_loadu_pd(x.as_ptr().add(at[v])),
+                    )
                 };
+                bx[v] = _mm256_mul_pd(bv, xv);
+            }
+            let mut y = [_mm256_setzero_pd(); ROUND];
+            for v in 0..ROUND {
+                let ev = unsafe { _mm256_loadu_pd(e.as_ptr().add(at[v])) };
+                y[v] = _mm256_fnmadd_pd(ev, _mm256_sub_pd(bx[v], atan_v(bx[v])), bx[v]);
+            }
+            for v in 0..ROUND {
+                let cv = unsafe { _mm256_loadu_pd(c.as_ptr().add(at[v])) };
+                y[v] = _mm256_mul_pd(cv, atan_v(y[v]));
+            }
+            for v in 0..m {
+                unsafe {
+                    let dv = _mm256_loadu_pd(d.as_ptr().add(at[v]));
+                    let s = _mm256_mul_pd(dv, trig_or_libm::<F>(y[v]));
+                    _mm256_storeu_pd(out.as_mut_ptr().add(at[v]), s);
+                }
             }
             k += m * LANES;
         }
