@@ -70,12 +70,13 @@ fn bench(c: &mut Criterion) {
             black_box(elementary::magic_sine(&dd, &cc, &bb, &ee, &lanes[k]))
         })
     });
-    // Four wheels (left and right mounted) one at a time and at once (`Tire::evaluate_four`).
+    // Four wheels (left and right mounted) one at a time and at once (`FourTires::evaluate`).
     for file in ["seed_car_pac89.tir", "Sedan_Pac02Tire.tir"] {
         let path = format!("{}/../../data/tir/{file}", env!("CARGO_MANIFEST_DIR"));
         let left = Tire::from_file(&path).unwrap();
         let right = left.clone().mounted_on(yawlab_tire::Side::Right);
         let tires = [&left, &right, &left, &right];
+        let set = yawlab_tire::FourTires::new(tires.map(Tire::clone));
         let points = inputs(left.nominal_load_n());
         let quads: Vec<[TireInput; 4]> = (0..64)
             .map(|k| std::array::from_fn(|w| points[(k + 16 * w) & 63]))
@@ -92,11 +93,7 @@ fn bench(c: &mut Criterion) {
         group.bench_function(format!("four tires at once ({file})"), |b| {
             b.iter(|| {
                 k = (k + 1) & 63;
-                black_box(Tire::evaluate_four(
-                    tires,
-                    black_box(&quads[k]),
-                    SlipMode::Combined,
-                ))
+                black_box(set.evaluate(black_box(&quads[k]), SlipMode::Combined))
             })
         });
     }

@@ -18,62 +18,73 @@
 //! continuous at zero slip. With `alpha = 0` it gives `Fx = Fx0(kappa)` exactly, with
 //! `kappa = 0` it gives `Fy = Fy0(alpha)` exactly, and `|F| <= max(|F0|, |F0(0)|)` always.
 
-/// The pure-slip values the ellipse combines.
+use crate::lanes::Real;
+
+/// The pure-slip values the ellipse combines (for one tire, or four in lanes).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PureSlipForces {
+pub struct PureSlipForces<T = f64> {
     /// Pure longitudinal force Fx0(kappa), N.
-    pub fx0_n: f64,
+    pub fx0_n: T,
     /// Pure lateral force Fy0(alpha), N.
-    pub fy0_n: f64,
+    pub fy0_n: T,
     /// Fx0 at kappa = 0 (the residual), N.
-    pub fx0_at_zero_n: f64,
+    pub fx0_at_zero_n: T,
     /// Fy0 at alpha = 0 (the residual), N.
-    pub fy0_at_zero_n: f64,
+    pub fy0_at_zero_n: T,
     /// Longitudinal peak force D_x > 0, N.
-    pub peak_x_n: f64,
+    pub peak_x_n: T,
     /// Lateral peak force D_y > 0, N.
-    pub peak_y_n: f64,
+    pub peak_y_n: T,
 }
 
 /// Combined forces and the reduction factors that made them.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CombinedForces {
+pub struct CombinedForces<T = f64> {
     /// Combined longitudinal force, N.
-    pub fx_n: f64,
+    pub fx_n: T,
     /// Combined lateral force, N.
-    pub fy_n: f64,
+    pub fy_n: T,
     /// Reduction of the slip-driven part of Fx, in [0, 1].
-    pub factor_x: f64,
+    pub factor_x: T,
     /// Reduction of the slip-driven part of Fy, in [0, 1] (also used for Mz).
-    pub factor_y: f64,
+    pub factor_y: T,
 }
 
 /// Combine pure-slip forces by the friction ellipse (see the module doc).
-pub fn friction_ellipse(kappa: f64, tan_alpha: f64, p: &PureSlipForces) -> CombinedForces {
+#[inline(always)]
+pub fn friction_ellipse<T: Real>(
+    kappa: T,
+    tan_alpha: T,
+    p: &PureSlipForces<T>,
+) -> CombinedForces<T> {
     let dfx = p.fx0_n - p.fx0_at_zero_n;
     let dfy = p.fy0_n - p.fy0_at_zero_n;
-    let factor = |own_slip: f64, own_peak_other: f64, other_slip: f64, d_force: f64| {
-        let num = own_slip.abs() * own_peak_other;
-        // sqrt of the sum of squares rather than hypot (4x faster; the products stay far
-        // below overflow: slips and forces of a tire).
-        let (a, b) = (own_slip * own_peak_other, d_force * other_slip);
-        let den = (a * a + b * b).sqrt();
-        if den > 0.0 && den.is_finite() {
-            (num / den).clamp(0.0, 1.0)
-        } else if other_slip == 0.0 {
-            1.0
-        } else {
-            0.0
-        }
-    };
-    let factor_x = factor(kappa, p.peak_y_n, tan_alpha, dfx);
-    let factor_y = factor(tan_alpha, p.peak_x_n, kappa, dfy);
+    let factor_x = reduction(kappa, p.peak_y_n, tan_alpha, dfx);
+    let factor_y = reduction(tan_alpha, p.peak_x_n, kappa, dfy);
     CombinedForces {
         fx_n: p.fx0_at_zero_n + factor_x * dfx,
         fy_n: p.fy0_at_zero_n + factor_y * dfy,
         factor_x,
         factor_y,
     }
+}
+
+/// The reduction of one force: `|own_slip| D_other / hypot(own_slip D_other, dF0 other_slip)`
+/// in [0, 1] (module doc).
+#[inline(always)]
+fn reduction<T: Real>(own_slip: T, own_peak_other: T, other_slip: T, d_force: T) -> T {
+    let (zero, one) = (T::splat(0.0), T::splat(1.0));
+    let num = own_slip.abs() * own_peak_other;
+    // sqrt of the sum of squares rather than hypot (4x faster; the products stay far below
+    // overflow: slips and forces of a tire).
+    let (a, b) = (own_slip * own_peak_other, d_force * other_slip);
+    let den = (a * a + b * b).sqrt();
+    // No sliding (den = 0): the other slip alone decides whether this force stays.
+    T::select(
+        den.gt(zero) & den.is_finite(),
+        (num / den).clamp(zero, one),
+        T::select(other_slip.eq(zero), one, zero),
+    )
 }
 
 #[cfg(test)]

@@ -81,6 +81,44 @@ const COS: [f64; 6] = [
     -1.138_263_242_552_171_7e-11,
 ];
 
+/// `1 / k!` for k = 0..=13: `exp(r)`'s Taylor polynomial, whose truncation error on
+/// `|r| <= ln(2)/2` is below 5e-18 relative.
+const EXP: [f64; 14] = [
+    1.0,
+    1.0,
+    0.5,
+    0.166_666_666_666_666_66,
+    0.041_666_666_666_666_664,
+    0.008_333_333_333_333_333,
+    0.001_388_888_888_888_889,
+    1.984_126_984_126_984e-4,
+    2.480_158_730_158_73e-5,
+    2.755_731_922_398_589e-6,
+    2.755_731_922_398_589e-7,
+    2.505_210_838_544_172e-8,
+    2.087_675_698_786_81e-9,
+    1.605_904_383_682_161_5e-10,
+];
+
+/// ln(2) in two parts: 32 bits (so `n ln2_hi` is exact for |n| < 2^21) and the rest.
+const LN2_HI: f64 = 0.693_147_180_369_123_8;
+const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+
+/// Largest |x| [`exp`] reduces itself (the result and 2^n stay normal); beyond it, and for
+/// NaN, libm is called.
+pub const EXP_LIMIT: f64 = 708.0;
+
+/// `exp` of every lane.
+pub fn exp<const N: usize>(x: &[f64; N]) -> [f64; N] {
+    const { assert!(N.is_multiple_of(LANES)) };
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        // SAFETY: as in `atan`.
+        return unsafe { avx2::exp(x) };
+    }
+    x.map(f64::exp)
+}
+
 /// `atan` of every lane, rad.
 pub fn atan<const N: usize>(x: &[f64; N]) -> [f64; N] {
     const { assert!(N.is_multiple_of(LANES)) };
@@ -108,9 +146,9 @@ pub fn tan<const N: usize>(x: &[f64; N]) -> [f64; N] {
 }
 
 /// Which trigonometric function [`trig`] computes.
-const SIN_OF: u8 = 0;
-const COS_OF: u8 = 1;
-const TAN_OF: u8 = 2;
+pub(crate) const SIN_OF: u8 = 0;
+pub(crate) const COS_OF: u8 = 1;
+pub(crate) const TAN_OF: u8 = 2;
 
 /// libm's function for `F`.
 fn libm_trig<const F: u8>(x: f64) -> f64 {
@@ -169,25 +207,34 @@ pub fn magic_cosine<const N: usize>(
 /// Does the CPU have AVX2 and FMA (std caches the answer).
 #[cfg(target_arch = "x86_64")]
 #[inline]
-fn avx2_fma() -> bool {
+pub(crate) fn avx2_fma() -> bool {
     is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")
 }
 
 #[cfg(target_arch = "x86_64")]
-mod avx2 {
+pub(crate) mod avx2 {
     use std::arch::x86_64::*;
 
     use super::*;
 
     /// atan of each lane.
+    #[inline]
     #[target_feature(enable = "avx2,fma")]
-    pub(super) fn atan<const N: usize>(x: &[f64; N]) -> [f64; N] {
+    pub(crate) fn atan<const N: usize>(x: &[f64; N]) -> [f64; N] {
         map_vectors(x, |v| atan_v(v))
     }
 
-    /// sin, cos or tan (`F`) of each lane.
+    /// exp of each lane.
+    #[inline]
     #[target_feature(enable = "avx2,fma")]
-    pub(super) fn trig<const N: usize, const F: u8>(x: &[f64; N]) -> [f64; N] {
+    pub(crate) fn exp<const N: usize>(x: &[f64; N]) -> [f64; N] {
+        map_vectors(x, |v| exp_or_libm(v))
+    }
+
+    /// sin, cos or tan (`F`) of each lane.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    pub(crate) fn trig<const N: usize, const F: u8>(x: &[f64; N]) -> [f64; N] {
         map_vectors(x, |v| trig_or_libm::<F>(v))
     }
 
@@ -204,8 +251,9 @@ mod avx2 {
     }
 
     /// The Magic Formula of each lane: `d sin(...)` (`F` = SIN_OF) or `d cos(...)` (COS_OF).
+    #[inline]
     #[target_feature(enable = "avx2,fma")]
-    pub(super) fn magic<const N: usize, const F: u8>(
+    pub(crate) fn magic<const N: usize, const F: u8>(
         d: &[f64; N],
         c: &[f64; N],
         b: &[f64; N],
@@ -273,6 +321,52 @@ mod avx2 {
             return unsafe { _mm256_loadu_pd(v.as_ptr()) };
         }
         trig_v::<F>(x)
+    }
+
+    /// exp of four lanes; libm for all four when one is beyond [`EXP_LIMIT`] or NaN.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn exp_or_libm(x: __m256d) -> __m256d {
+        let abs = _mm256_andnot_pd(_mm256_set1_pd(-0.0), x);
+        let near = _mm256_cmp_pd::<_CMP_LE_OQ>(abs, _mm256_set1_pd(EXP_LIMIT));
+        if _mm256_movemask_pd(near) != 0b1111 {
+            let mut v = [0.0; LANES];
+            // SAFETY: v holds four f64.
+            unsafe { _mm256_storeu_pd(v.as_mut_ptr(), x) };
+            let v = v.map(f64::exp);
+            // SAFETY: as above.
+            return unsafe { _mm256_loadu_pd(v.as_ptr()) };
+        }
+        // x = n ln2 + r, |r| <= ln2 / 2; exp(x) = 2^n exp(r).
+        let n = _mm256_round_pd::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(
+            _mm256_mul_pd(x, _mm256_set1_pd(std::f64::consts::LOG2_E)),
+        );
+        let r = _mm256_fnmadd_pd(n, _mm256_set1_pd(LN2_HI), x);
+        let r = _mm256_fnmadd_pd(n, _mm256_set1_pd(LN2_LO), r);
+        let c = |k: usize| _mm256_set1_pd(EXP[k]);
+        let r2 = _mm256_mul_pd(r, r);
+        let r4 = _mm256_mul_pd(r2, r2);
+        let r8 = _mm256_mul_pd(r4, r4);
+        let p01 = _mm256_fmadd_pd(c(1), r, c(0));
+        let p23 = _mm256_fmadd_pd(c(3), r, c(2));
+        let p45 = _mm256_fmadd_pd(c(5), r, c(4));
+        let p67 = _mm256_fmadd_pd(c(7), r, c(6));
+        let p89 = _mm256_fmadd_pd(c(9), r, c(8));
+        let p1011 = _mm256_fmadd_pd(c(11), r, c(10));
+        let p1213 = _mm256_fmadd_pd(c(13), r, c(12));
+        let q0 = _mm256_fmadd_pd(p23, r2, p01);
+        let q1 = _mm256_fmadd_pd(p67, r2, p45);
+        let q2 = _mm256_fmadd_pd(p1011, r2, p89);
+        let s1 = _mm256_fmadd_pd(p1213, r4, q2);
+        let s0 = _mm256_fmadd_pd(q1, r4, q0);
+        let p = _mm256_fmadd_pd(s1, r8, s0);
+        // 2^n from its exponent bits (|n| <= 1022 here).
+        let ni = _mm256_cvtepi32_epi64(_mm256_cvtpd_epi32(n));
+        let scale = _mm256_castsi256_pd(_mm256_slli_epi64::<52>(_mm256_add_epi64(
+            ni,
+            _mm256_set1_epi64x(1023),
+        )));
+        _mm256_mul_pd(p, scale)
     }
 
     #[inline]

@@ -7,8 +7,9 @@
 //! - [`slip`]: slip kinematics (seed eqs. 3-4) and the low-speed fade.
 //! - [`transient`]: first-order relaxation of the slips.
 //! - [`combined`]: the friction-ellipse combination (seed eq. 5).
-//! - [`elementary`]: `atan`, `sin` and the Magic Formula over lanes (AVX2), within a few
-//!   1e-16 of libm.
+//! - [`elementary`]: `atan`, `sin`, `cos`, `tan`, `exp` and the Magic Formula over lanes
+//!   (AVX2), within a few 1e-16 of libm.
+//! - [`lanes`]: numbers for formulas written once for one tire (`f64`) and four ([`lanes::F4`]).
 //!
 //! Axes ISO-W (x forward, y left, z up at the contact point), SI units, angles in radians.
 //! Turn slip (MF 6.x TURNSLIP_COEFFICIENTS) is not modelled yet: those coefficients are
@@ -21,6 +22,7 @@
 pub mod combined;
 pub mod elementary;
 mod error;
+pub mod lanes;
 pub mod mf;
 mod model;
 pub mod pac89;
@@ -36,5 +38,5 @@ pub use model::{
     PeakFriction, RelaxationLengths, Side, SlipMode, SlipStiffness, TireDescription, TireForces,
     TireInput, TireModel,
 };
-pub use pac89::Pac89;
-pub use tire::{detect_format, Tire, TireFormat};
+pub use pac89::{Pac89, Pac89Four};
+pub use tire::{detect_format, FourTires, Tire, TireFormat};

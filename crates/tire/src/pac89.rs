@@ -41,13 +41,15 @@
 //! `Fz / FZMAX`, so a spurious load peak cannot turn `a1 Fz + a2` negative.
 
 use crate::combined::{friction_ellipse, PureSlipForces};
-use crate::elementary;
-use crate::mf::{magic_sine, sin_2atan};
+#[cfg(target_arch = "x86_64")]
+use crate::lanes::Avx2;
+use crate::lanes::{Libm, Math, Real, F4, M4};
+use crate::mf::sin_2atan_of;
 use crate::model::{
     PeakFriction, RelaxationLengths, Side, SlipMode, SlipStiffness, TireDescription, TireForces,
     TireInput, TireModel,
 };
-use crate::slip::{low_speed_factor, rolling_direction};
+use crate::slip::{low_speed_factor_of, rolling_direction_of};
 use crate::switches::{measured_side, Outputs, UseMode};
 use crate::tir::TirFile;
 use crate::TireError;
@@ -60,22 +62,14 @@ const DEFAULT_NOMINAL_LOAD_N: f64 = 4000.0;
 /// An Adams PAC89 tire (see the module documentation for the formulas).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Pac89 {
-    /// Lateral coefficients A0..A13, native units.
-    a: [f64; 14],
-    /// Longitudinal coefficients B0..B10, native units.
-    b: [f64; 11],
-    /// Aligning coefficients C0..C17, native units.
-    c: [f64; 18],
-    unloaded_radius_m: f64,
+    /// What the formulas use.
+    k: Coefficients<f64>,
     vertical_stiffness_n_per_m: f64,
     /// Lateral carcass stiffness for the Mz deflection term and sigma_alpha, N/m.
     lateral_stiffness_n_per_m: Option<f64>,
     /// Longitudinal carcass stiffness for sigma_kappa, N/m.
     longitudinal_stiffness_n_per_m: Option<f64>,
-    rolling_resistance: f64,
     nominal_load_n: f64,
-    max_load_n: f64,
-    vx_low_mps: f64,
     measured_side: Side,
     mounted_side: Side,
     default_mode: SlipMode,
@@ -84,85 +78,77 @@ pub struct Pac89 {
     notes: Vec<String>,
 }
 
+/// What the formulas need of a tire (native units, see the module doc), for one tire
+/// (`T = f64`) or four at once ([`F4`], tire w in lane w).
+#[derive(Clone, Debug, PartialEq)]
+struct Coefficients<T: Real> {
+    /// Lateral coefficients A0..A13.
+    a: [T; 14],
+    /// Longitudinal coefficients B0..B10.
+    b: [T; 11],
+    /// Aligning coefficients C0..C17.
+    c: [T; 18],
+    /// UNLOADED_RADIUS, m.
+    unloaded_radius_m: T,
+    /// ROLLING_RESISTANCE (0 when absent).
+    rolling_resistance: T,
+    /// FZMAX, N.
+    max_load_n: T,
+    /// VXLOW, m/s.
+    vx_low_mps: T,
+    /// LATERAL_STIFFNESS, N/m (1 where absent, and then unused).
+    lateral_stiffness_n_per_m: T,
+    /// Whether LATERAL_STIFFNESS is given (the contact-patch deflection terms are added).
+    has_lateral_stiffness: T::Mask,
+}
+
+impl Coefficients<F4> {
+    /// Four tires' coefficients, tire w in lane w.
+    fn lanes(k: [&Coefficients<f64>; 4]) -> Self {
+        let lanes = |f: &dyn Fn(&Coefficients<f64>) -> f64| F4::from_fn(|w| f(k[w]));
+        Coefficients {
+            a: std::array::from_fn(|i| lanes(&|k| k.a[i])),
+            b: std::array::from_fn(|i| lanes(&|k| k.b[i])),
+            c: std::array::from_fn(|i| lanes(&|k| k.c[i])),
+            unloaded_radius_m: lanes(&|k| k.unloaded_radius_m),
+            rolling_resistance: lanes(&|k| k.rolling_resistance),
+            max_load_n: lanes(&|k| k.max_load_n),
+            vx_low_mps: lanes(&|k| k.vx_low_mps),
+            lateral_stiffness_n_per_m: lanes(&|k| k.lateral_stiffness_n_per_m),
+            has_lateral_stiffness: M4::from_bools(k.map(|k| k.has_lateral_stiffness)),
+        }
+    }
+}
+
+/// The inputs of an evaluation on the measured side (SI units, as [`TireInput`]).
+struct Inputs<T> {
+    fz_n: T,
+    kappa: T,
+    alpha_rad: T,
+    gamma_rad: T,
+    vx_mps: T,
+    mu: T,
+}
+
+/// The forces and moments of an evaluation, ISO-W (as [`TireForces`]).
+struct Forces<T> {
+    fx_n: T,
+    fy_n: T,
+    fz_n: T,
+    mx_nm: T,
+    my_nm: T,
+    mz_nm: T,
+}
+
 /// The three Magic Formula factors and the shifts of one curve, native units.
 #[derive(Clone, Copy, Debug)]
-struct Curve {
-    b: f64,
-    c: f64,
-    d: f64,
-    e: f64,
-    sh: f64,
-    sv: f64,
-}
-
-impl Curve {
-    /// `D sin(C atan(B x - E (B x - atan(B x)))) + Sv` at `x = slip + Sh`.
-    #[inline]
-    fn at(&self, slip: f64) -> f64 {
-        magic_sine(self.d, self.c, self.b, self.e, slip + self.sh) + self.sv
-    }
-}
-
-/// Curves an evaluation needs: Fx0, Fy0, Mz0 at the slips, and the three at zero slip (the
-/// residuals the friction ellipse keeps).
-const CURVES: usize = 6;
-
-/// An evaluation before its curves are evaluated.
-enum Prepared {
-    /// No load or no friction: the result needs no curve.
-    Done(TireForces),
-    /// The curves and what the result needs besides them.
-    Curves(CurveSet),
-}
-
-/// The three curves of an evaluation, at its load, camber and friction.
-struct CurveSet {
-    /// Longitudinal, lateral, aligning (formula units and axes).
-    curves: [Curve; 3],
-    /// Longitudinal slip, %, and slip angle, deg.
-    slips: [f64; 2],
-    /// The load the coefficients were evaluated at, N.
-    fz_eval_n: f64,
-    /// Rolling resistance moment, N*m.
-    my_nm: f64,
-}
-
-impl CurveSet {
-    /// Each curve value the evaluation needs: the curve and the slip it is evaluated at
-    /// (Fx0, Fy0, Mz0, then the three at zero slip).
-    #[inline]
-    fn lanes(&self) -> [(Curve, f64); CURVES] {
-        let [lon, lat, ali] = self.curves;
-        let [kappa_pct, alpha_deg] = self.slips;
-        [
-            (lon, kappa_pct),
-            (lat, alpha_deg),
-            (ali, alpha_deg),
-            (lon, 0.0),
-            (lat, 0.0),
-            (ali, 0.0),
-        ]
-    }
-
-    /// The curve values, one after another.
-    #[inline]
-    fn curve_values(&self) -> [f64; CURVES] {
-        self.lanes().map(|(curve, slip)| curve.at(slip))
-    }
-
-    /// Only the three pure-slip values (the zero-slip ones are not used in pure slip).
-    #[inline]
-    fn curve_values_pure(&self) -> [f64; CURVES] {
-        let l = self.lanes();
-        [
-            l[0].0.at(l[0].1),
-            l[1].0.at(l[1].1),
-            l[2].0.at(l[2].1),
-            0.0,
-            0.0,
-            0.0,
-        ]
-    }
+struct Curve<T> {
+    b: T,
+    c: T,
+    d: T,
+    e: T,
+    sh: T,
+    sv: T,
 }
 
 /// Below this load, kN (1 % of the 4000 N nominal load a PAC89 file is reported at), the
@@ -173,19 +159,230 @@ impl CurveSet {
 pub const LOW_LOAD_KN: f64 = 0.04;
 
 /// The fade of the load-independent shifts at load `fz` (kN): `min(1, fz / LOW_LOAD_KN)`.
-#[inline]
-fn low_load(fz: f64) -> f64 {
-    (fz / LOW_LOAD_KN).min(1.0)
+#[inline(always)]
+fn low_load<T: Real>(fz: T) -> T {
+    (fz / T::splat(LOW_LOAD_KN)).min(T::splat(1.0))
 }
 
 /// `BCD / (C D)`, 0 where C D is 0 (then the curve is flat: D = 0 gives no force anyway).
-#[inline]
-fn stiffness_factor(bcd: f64, c: f64, d: f64) -> f64 {
+#[inline(always)]
+fn stiffness_factor<T: Real>(bcd: T, c: T, d: T) -> T {
     let cd = c * d;
-    if cd != 0.0 {
-        bcd / cd
-    } else {
-        0.0
+    let zero = T::splat(0.0);
+    T::select(!cd.eq(zero), bcd / cd, zero)
+}
+
+/// Lateral force curve at load `fz` (kN), camber `g` (deg), friction `mu`, fade `fade`.
+/// The load-independent vertical shift (a13) fades out below [`LOW_LOAD_KN`].
+#[inline(always)]
+fn lateral<T: Real>(k: &Coefficients<T>, fz: T, g: T, mu: T, fade: T) -> Curve<T> {
+    let a = &k.a;
+    let one = T::splat(1.0);
+    let c = a[0];
+    let d = mu * (a[1] * fz + a[2]) * fz;
+    // sin(2 atan(x)) = 2 x / (1 + x^2), without the two transcendental calls.
+    let bcd = a[3] * sin_2atan_of(fz / a[4]) * (one - a[5] * g.abs());
+    Curve {
+        b: stiffness_factor(bcd, c, d),
+        c,
+        d,
+        e: a[6] * fz + a[7],
+        sh: fade * (a[8] * g + a[9] * fz + a[10]),
+        sv: fade * mu * (a[11] * fz * g + a[12] * fz + a[13] * low_load(fz)),
+    }
+}
+
+/// Longitudinal force curve at load `fz` (kN), friction `mu`, fade `fade`; `decay` is
+/// `exp(-b5 fz)`.
+#[inline(always)]
+fn longitudinal<T: Real>(k: &Coefficients<T>, fz: T, mu: T, fade: T, decay: T) -> Curve<T> {
+    let b = &k.b;
+    let c = b[0];
+    let d = mu * (b[1] * fz + b[2]) * fz;
+    let bcd = (b[3] * fz * fz + b[4] * fz) * decay;
+    Curve {
+        b: stiffness_factor(bcd, c, d),
+        c,
+        d,
+        e: b[6] * fz * fz + b[7] * fz + b[8],
+        sh: fade * (b[9] * fz + b[10]),
+        sv: T::splat(0.0),
+    }
+}
+
+/// Aligning moment curve at load `fz` (kN), camber `g` (deg), friction `mu`, fade `fade`;
+/// `decay` is `exp(-c5 fz)`. The load-independent vertical shift (c17) fades out below
+/// [`LOW_LOAD_KN`].
+#[inline(always)]
+fn aligning<T: Real>(k: &Coefficients<T>, fz: T, g: T, mu: T, fade: T, decay: T) -> Curve<T> {
+    let k = &k.c;
+    let one = T::splat(1.0);
+    let c = k[0];
+    let d = mu * (k[1] * fz * fz + k[2] * fz);
+    let bcd = (k[3] * fz * fz + k[4] * fz) * (one - k[6] * g.abs()) * decay;
+    Curve {
+        b: stiffness_factor(bcd, c, d),
+        c,
+        d,
+        e: (k[7] * fz * fz + k[8] * fz + k[9]) * (one - k[10] * g.abs()),
+        sh: fade * (k[11] * g + k[12] * fz + k[13]),
+        sv: fade * mu * ((k[14] * fz * fz + k[15] * fz) * g + k[16] * fz + k[17] * low_load(fz)),
+    }
+}
+
+/// An evaluation on the measured side (module doc), for one tire or four in lanes: every
+/// branch of the formulas is a select, so each lane gets what a scalar evaluation gives.
+#[inline(always)]
+fn forces<T: Real, M: Math<T>>(k: &Coefficients<T>, i: &Inputs<T>, mode: SlipMode) -> Forces<T> {
+    let (zero, one) = (T::splat(0.0), T::splat(1.0));
+    let fz_n = i.fz_n;
+    // No load (or NaN): no force at all; no friction (or NaN): only the load and rolling
+    // resistance. Such lanes compute the curves at FZMAX and friction 1, and keep nothing
+    // of them.
+    let loaded = fz_n.gt(zero);
+    let gripping = loaded & i.mu.gt(zero);
+    let roll = rolling_direction_of(i.vx_mps, k.vx_low_mps);
+    let my_nm = -k.rolling_resistance * fz_n * k.unloaded_radius_m * roll;
+    // Coefficients at min(Fz, FZMAX), forces scaled beyond it (see module doc).
+    let fz_eval_n = T::select(gripping, fz_n.min(k.max_load_n), k.max_load_n);
+    let mu = T::select(gripping, i.mu, one);
+    let fz = fz_eval_n / T::splat(1000.0);
+    let g = i.gamma_rad * T::splat(DEG_PER_RAD);
+    let fade = low_speed_factor_of::<T, M>(i.vx_mps, k.vx_low_mps);
+    let lon = longitudinal(k, fz, mu, fade, M::exp(-k.b[5] * fz));
+    let lat = lateral(k, fz, g, mu, fade);
+    let ali = aligning(k, fz, g, mu, fade, M::exp(-k.c[5] * fz));
+
+    // Fx0, Fy0, Mz0 at the slips (%, deg), then the three at zero slip (the residuals the
+    // friction ellipse keeps).
+    let (kappa_pct, alpha_deg) = (
+        i.kappa * T::splat(100.0),
+        i.alpha_rad * T::splat(DEG_PER_RAD),
+    );
+    let lanes = [
+        (lon, kappa_pct),
+        (lat, alpha_deg),
+        (ali, alpha_deg),
+        (lon, zero),
+        (lat, zero),
+        (ali, zero),
+    ];
+    let y = M::magic_sine6(
+        &lanes.map(|(curve, _)| curve.d),
+        &lanes.map(|(curve, _)| curve.c),
+        &lanes.map(|(curve, _)| curve.b),
+        &lanes.map(|(curve, _)| curve.e),
+        &lanes.map(|(curve, slip)| slip + curve.sh),
+    );
+    let [fx0, fy, mz, fx_zero, fy_zero, mz_zero] = std::array::from_fn(|j| y[j] + lanes[j].0.sv);
+    // Modified SAE -> ISO-W: Fy and Mz change sign (module doc).
+    let (fy0, mz0) = (-fy, -mz);
+    let (fx, fy, mz, mx) = match mode {
+        SlipMode::Pure => (fx0, fy0, mz0, zero),
+        SlipMode::Combined => {
+            let pure = PureSlipForces {
+                fx0_n: fx0,
+                fy0_n: fy0,
+                fx0_at_zero_n: fx_zero,
+                fy0_at_zero_n: -fy_zero,
+                peak_x_n: lon.d.abs(),
+                peak_y_n: lat.d.abs(),
+            };
+            let comb = friction_ellipse(i.kappa, M::tan(i.alpha_rad), &pure);
+            let mz_zero = -mz_zero;
+            let mz = mz_zero + comb.factor_y * (mz0 - mz_zero);
+            let deflection_m = comb.fy_n / k.lateral_stiffness_n_per_m;
+            let has_k = k.has_lateral_stiffness;
+            (
+                comb.fx_n,
+                comb.fy_n,
+                T::select(has_k, mz - comb.fx_n * deflection_m, mz),
+                T::select(has_k, fz_eval_n * deflection_m, zero),
+            )
+        }
+    };
+    let load_scale = fz_n / fz_eval_n;
+    let kept = |v: T| T::select(gripping, v * load_scale, zero);
+    Forces {
+        fx_n: kept(fx),
+        fy_n: kept(fy),
+        fz_n: T::select(loaded, fz_n, zero),
+        mx_nm: kept(mx),
+        my_nm: T::select(loaded, my_nm, zero),
+        mz_nm: kept(mz),
+    }
+}
+
+/// Four PAC89 tires (the four wheels of a car) evaluated at once, tire w in lane w of
+/// [`F4`]: the same formulas as [`Pac89`]'s evaluation, the elementary functions from
+/// [`elementary`] (AVX2 and FMA where the CPU has them), so the forces are those of four
+/// [`TireModel::evaluate`] calls to the few 1e-16 relative the lane functions differ from
+/// libm.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pac89Four {
+    k: Coefficients<F4>,
+    /// Lanes whose tire is mirrored (mounted on the side it was not measured on).
+    mirrored: M4,
+}
+
+impl Pac89Four {
+    /// The four tires, tire w in lane w.
+    pub fn new(tires: [&Pac89; 4]) -> Self {
+        Self {
+            k: Coefficients::lanes(tires.map(|t| &t.k)),
+            mirrored: M4::from_bools(tires.map(Pac89::mirrored)),
+        }
+    }
+
+    /// The forces of the four tires at their inputs.
+    pub fn evaluate(&self, inputs: &[TireInput; 4], mode: SlipMode) -> [TireForces; 4] {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = Avx2::detect() {
+            return self.evaluate_avx2(avx2, inputs, mode);
+        }
+        self.evaluate_with::<Libm>(inputs, mode)
+    }
+
+    /// [`Pac89Four::evaluate`] compiled for AVX2 and FMA (the proof `Avx2` says the CPU has
+    /// them).
+    #[cfg(target_arch = "x86_64")]
+    #[inline(never)]
+    fn evaluate_avx2(&self, _: Avx2, inputs: &[TireInput; 4], mode: SlipMode) -> [TireForces; 4] {
+        #[target_feature(enable = "avx2,fma")]
+        fn run(four: &Pac89Four, inputs: &[TireInput; 4], mode: SlipMode) -> [TireForces; 4] {
+            four.evaluate_with::<Avx2>(inputs, mode)
+        }
+        // SAFETY: an `Avx2` exists only where the CPU has AVX2 and FMA.
+        unsafe { run(self, inputs, mode) }
+    }
+
+    #[inline(always)]
+    fn evaluate_with<M: Math<F4>>(
+        &self,
+        inputs: &[TireInput; 4],
+        mode: SlipMode,
+    ) -> [TireForces; 4] {
+        let mirrored = self.mirrored;
+        let flip = |v: F4| F4::select(mirrored, -v, v);
+        let lane = |f: fn(&TireInput) -> f64| F4::from_fn(|w| f(&inputs[w]));
+        let i = Inputs {
+            fz_n: lane(|i| i.fz_n),
+            kappa: lane(|i| i.kappa),
+            alpha_rad: flip(lane(|i| i.alpha_rad)),
+            gamma_rad: flip(lane(|i| i.gamma_rad)),
+            vx_mps: lane(|i| i.vx_mps),
+            mu: lane(|i| i.mu),
+        };
+        let f = forces::<F4, M>(&self.k, &i, mode);
+        let (fy, mx, mz) = (flip(f.fy_n), flip(f.mx_nm), flip(f.mz_nm));
+        std::array::from_fn(|w| TireForces {
+            fx_n: f.fx_n.0[w],
+            fy_n: fy.0[w],
+            fz_n: f.fz_n.0[w],
+            mx_nm: mx.0[w],
+            my_nm: f.my_nm.0[w],
+            mz_nm: mz.0[w],
+        })
     }
 }
 
@@ -276,17 +473,21 @@ impl Pac89 {
         }
         let default_mode = use_mode.default_mode;
         Ok(Self {
-            a,
-            b,
-            c,
-            unloaded_radius_m,
+            k: Coefficients {
+                a,
+                b,
+                c,
+                unloaded_radius_m,
+                rolling_resistance,
+                max_load_n,
+                vx_low_mps,
+                lateral_stiffness_n_per_m: lateral_stiffness_n_per_m.unwrap_or(1.0),
+                has_lateral_stiffness: lateral_stiffness_n_per_m.is_some(),
+            },
             vertical_stiffness_n_per_m,
             lateral_stiffness_n_per_m,
             longitudinal_stiffness_n_per_m,
-            rolling_resistance,
             nominal_load_n,
-            max_load_n,
-            vx_low_mps,
             measured_side,
             mounted_side: measured_side,
             mirrored_characteristics: use_mode.mirrored,
@@ -302,207 +503,25 @@ impl Pac89 {
         self
     }
 
-    /// Lateral force curve at load `fz` (kN), camber `g` (deg), friction `mu`, fade `fade`.
-    /// The load-independent vertical shift (a13) fades out below [`LOW_LOAD_KN`].
-    #[inline]
-    fn lateral(&self, fz: f64, g: f64, mu: f64, fade: f64) -> Curve {
-        let a = &self.a;
-        let c = a[0];
-        let d = mu * (a[1] * fz + a[2]) * fz;
-        // sin(2 atan(x)) = 2 x / (1 + x^2), without the two transcendental calls.
-        let bcd = a[3] * sin_2atan(fz / a[4]) * (1.0 - a[5] * g.abs());
-        Curve {
-            b: stiffness_factor(bcd, c, d),
-            c,
-            d,
-            e: a[6] * fz + a[7],
-            sh: fade * (a[8] * g + a[9] * fz + a[10]),
-            sv: fade * mu * (a[11] * fz * g + a[12] * fz + a[13] * low_load(fz)),
-        }
-    }
-
-    /// Longitudinal force curve at load `fz` (kN), friction `mu`, fade `fade`.
-    #[inline]
-    fn longitudinal(&self, fz: f64, mu: f64, fade: f64) -> Curve {
-        let b = &self.b;
-        let c = b[0];
-        let d = mu * (b[1] * fz + b[2]) * fz;
-        let bcd = (b[3] * fz * fz + b[4] * fz) * (-b[5] * fz).exp();
-        Curve {
-            b: stiffness_factor(bcd, c, d),
-            c,
-            d,
-            e: b[6] * fz * fz + b[7] * fz + b[8],
-            sh: fade * (b[9] * fz + b[10]),
-            sv: 0.0,
-        }
-    }
-
-    /// Aligning moment curve at load `fz` (kN), camber `g` (deg), friction `mu`, fade `fade`.
-    /// The load-independent vertical shift (c17) fades out below [`LOW_LOAD_KN`].
-    #[inline]
-    fn aligning(&self, fz: f64, g: f64, mu: f64, fade: f64) -> Curve {
-        let k = &self.c;
-        let c = k[0];
-        let d = mu * (k[1] * fz * fz + k[2] * fz);
-        let bcd = (k[3] * fz * fz + k[4] * fz) * (1.0 - k[6] * g.abs()) * (-k[5] * fz).exp();
-        Curve {
-            b: stiffness_factor(bcd, c, d),
-            c,
-            d,
-            e: (k[7] * fz * fz + k[8] * fz + k[9]) * (1.0 - k[10] * g.abs()),
-            sh: fade * (k[11] * g + k[12] * fz + k[13]),
-            sv: fade
-                * mu
-                * ((k[14] * fz * fz + k[15] * fz) * g + k[16] * fz + k[17] * low_load(fz)),
-        }
-    }
-
     /// Evaluation on the measured side (no mirroring).
     fn evaluate_measured(&self, input: &TireInput, mode: SlipMode) -> TireForces {
-        match self.prepare(input) {
-            Prepared::Done(forces) => forces,
-            Prepared::Curves(p) => {
-                let values = match mode {
-                    SlipMode::Pure => p.curve_values_pure(),
-                    SlipMode::Combined => p.curve_values(),
-                };
-                self.finish(&p, &values, input, mode)
-            }
-        }
-    }
-
-    /// The curves of an evaluation on the measured side, or its result when it needs none
-    /// (no load, no friction).
-    #[inline]
-    fn prepare(&self, input: &TireInput) -> Prepared {
-        let fz_n = input.fz_n;
-        if fz_n.is_nan() || fz_n <= 0.0 {
-            return Prepared::Done(TireForces::default());
-        }
-        let roll = rolling_direction(input.vx_mps, self.vx_low_mps);
-        let my_nm = -self.rolling_resistance * fz_n * self.unloaded_radius_m * roll;
-        let mu = input.mu;
-        if mu.is_nan() || mu <= 0.0 {
-            return Prepared::Done(TireForces {
-                fz_n,
-                my_nm,
-                ..TireForces::default()
-            });
-        }
-        // Coefficients at min(Fz, FZMAX), forces scaled beyond it (see module doc).
-        let fz_eval_n = fz_n.min(self.max_load_n);
-        let fz = fz_eval_n / 1000.0;
-        let g = input.gamma_rad * DEG_PER_RAD;
-        let fade = low_speed_factor(input.vx_mps, self.vx_low_mps);
-        Prepared::Curves(CurveSet {
-            curves: [
-                self.longitudinal(fz, mu, fade),
-                self.lateral(fz, g, mu, fade),
-                self.aligning(fz, g, mu, fade),
-            ],
-            slips: [input.kappa * 100.0, input.alpha_rad * DEG_PER_RAD],
-            fz_eval_n,
-            my_nm,
-        })
-    }
-
-    /// The forces from the curves' values ([`CurveSet::curve_values`]).
-    #[inline]
-    fn finish(
-        &self,
-        p: &CurveSet,
-        values: &[f64; CURVES],
-        input: &TireInput,
-        mode: SlipMode,
-    ) -> TireForces {
-        let [lon, lat, _] = &p.curves;
-        let [fx0, fy, mz, fx_zero, fy_zero, mz_zero] = *values;
-        // Modified SAE -> ISO-W: Fy and Mz change sign (module doc).
-        let (fy0, mz0) = (-fy, -mz);
-        let (fx, fy, mz, mx) = match mode {
-            SlipMode::Pure => (fx0, fy0, mz0, 0.0),
-            SlipMode::Combined => {
-                let pure = PureSlipForces {
-                    fx0_n: fx0,
-                    fy0_n: fy0,
-                    fx0_at_zero_n: fx_zero,
-                    fy0_at_zero_n: -fy_zero,
-                    peak_x_n: lon.d.abs(),
-                    peak_y_n: lat.d.abs(),
-                };
-                let comb = friction_ellipse(input.kappa, input.alpha_rad.tan(), &pure);
-                let mz_zero = -mz_zero;
-                let mut mz = mz_zero + comb.factor_y * (mz0 - mz_zero);
-                let mut mx = 0.0;
-                if let Some(k) = self.lateral_stiffness_n_per_m {
-                    let deflection_m = comb.fy_n / k;
-                    mz -= comb.fx_n * deflection_m;
-                    mx = p.fz_eval_n * deflection_m;
-                }
-                (comb.fx_n, comb.fy_n, mz, mx)
-            }
-        };
-        let load_scale = input.fz_n / p.fz_eval_n;
-        TireForces {
-            fx_n: fx * load_scale,
-            fy_n: fy * load_scale,
+        let i = Inputs {
             fz_n: input.fz_n,
-            mx_nm: mx * load_scale,
-            my_nm: p.my_nm,
-            mz_nm: mz * load_scale,
+            kappa: input.kappa,
+            alpha_rad: input.alpha_rad,
+            gamma_rad: input.gamma_rad,
+            vx_mps: input.vx_mps,
+            mu: input.mu,
+        };
+        let f = forces::<f64, Libm>(&self.k, &i, mode);
+        TireForces {
+            fx_n: f.fx_n,
+            fy_n: f.fy_n,
+            fz_n: f.fz_n,
+            mx_nm: f.mx_nm,
+            my_nm: f.my_nm,
+            mz_nm: f.mz_nm,
         }
-    }
-
-    /// Evaluate four tires at once (the four wheels of a car), their curves as the lanes of
-    /// [`elementary::magic_sine`]: the same forces as four [`TireModel::evaluate`] calls, to
-    /// the few 1e-16 relative the lane functions differ from libm.
-    pub fn evaluate_four(
-        tires: [&Pac89; 4],
-        inputs: &[TireInput; 4],
-        mode: SlipMode,
-    ) -> [TireForces; 4] {
-        let mut measured = *inputs;
-        let mut prepared = [const { Prepared::Done(TireForces::ZERO) }; 4];
-        // Lane w * CURVES + j: curve j of wheel w (a wheel with no curves: a flat zero curve).
-        let mut d = [0.0; 4 * CURVES];
-        let mut c = [0.0; 4 * CURVES];
-        let mut b = [0.0; 4 * CURVES];
-        let mut e = [0.0; 4 * CURVES];
-        let mut x = [0.0; 4 * CURVES];
-        let mut sv = [0.0; 4 * CURVES];
-        for w in 0..4 {
-            if tires[w].mirrored() {
-                measured[w] = inputs[w].mirrored();
-            }
-            prepared[w] = tires[w].prepare(&measured[w]);
-            if let Prepared::Curves(p) = &prepared[w] {
-                for (j, (curve, slip)) in p.lanes().into_iter().enumerate() {
-                    let l = w * CURVES + j;
-                    (d[l], c[l], b[l], e[l], sv[l]) =
-                        (curve.d, curve.c, curve.b, curve.e, curve.sv);
-                    x[l] = slip + curve.sh;
-                }
-            }
-        }
-        let y = elementary::magic_sine(&d, &c, &b, &e, &x);
-        let mut out = [TireForces::ZERO; 4];
-        for w in 0..4 {
-            out[w] = match &prepared[w] {
-                Prepared::Done(f) => *f,
-                Prepared::Curves(p) => {
-                    let mut values = [0.0; CURVES];
-                    for j in 0..CURVES {
-                        values[j] = y[w * CURVES + j] + sv[w * CURVES + j];
-                    }
-                    tires[w].finish(p, &values, &measured[w], mode)
-                }
-            };
-            if tires[w].mirrored() {
-                out[w] = out[w].mirrored();
-            }
-        }
-        out
     }
 
     fn mirrored(&self) -> bool {
@@ -528,11 +547,11 @@ impl TireModel for Pac89 {
     }
 
     fn unloaded_radius_m(&self) -> f64 {
-        self.unloaded_radius_m
+        self.k.unloaded_radius_m
     }
 
     fn low_speed_threshold_mps(&self) -> f64 {
-        self.vx_low_mps
+        self.k.vx_low_mps
     }
 
     fn vertical_stiffness_n_per_m(&self) -> f64 {
@@ -543,13 +562,13 @@ impl TireModel for Pac89 {
     /// `R0 - Fz / k_z`, `R_e = (2 R0 + R_l) / 3`); PAC89 files carry no rolling-radius data.
     fn effective_rolling_radius_m(&self, fz_n: f64, _omega_radps: f64) -> f64 {
         let deflection = fz_n.max(0.0) / self.vertical_stiffness_n_per_m;
-        (self.unloaded_radius_m - deflection / 3.0).max(0.5 * self.unloaded_radius_m)
+        (self.k.unloaded_radius_m - deflection / 3.0).max(0.5 * self.k.unloaded_radius_m)
     }
 
     fn slip_stiffness(&self, fz_n: f64) -> SlipStiffness {
         let fz = fz_n.max(0.0) / 1000.0;
-        let lat = self.lateral(fz, 0.0, 1.0, 1.0);
-        let lon = self.longitudinal(fz, 1.0, 1.0);
+        let lat = lateral(&self.k, fz, 0.0, 1.0, 1.0);
+        let lon = longitudinal(&self.k, fz, 1.0, 1.0, (-self.k.b[5] * fz).exp());
         SlipStiffness {
             // N/% -> N per unit slip; N/deg -> N/rad.
             longitudinal_n: lon.b * lon.c * lon.d * 100.0,
@@ -560,14 +579,14 @@ impl TireModel for Pac89 {
     fn peak_friction(&self, fz_n: f64) -> PeakFriction {
         let fz = fz_n.max(1e-9) / 1000.0;
         PeakFriction {
-            mu_x: (self.b[1] * fz + self.b[2]) / 1000.0,
-            mu_y: (self.a[1] * fz + self.a[2]) / 1000.0,
+            mu_x: (self.k.b[1] * fz + self.k.b[2]) / 1000.0,
+            mu_y: (self.k.a[1] * fz + self.k.a[2]) / 1000.0,
         }
     }
 
     fn relaxation_lengths(&self, fz_n: f64) -> RelaxationLengths {
         let k = self.slip_stiffness(fz_n);
-        let r0 = self.unloaded_radius_m;
+        let r0 = self.k.unloaded_radius_m;
         RelaxationLengths {
             longitudinal_m: self
                 .longitudinal_stiffness_n_per_m

@@ -13,6 +13,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::lanes::{Math, Real};
+
 /// Velocity state of one wheel, in the wheel's own axes (ISO-W, x along the wheel heading).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct WheelVelocity {
@@ -71,10 +73,27 @@ pub fn low_speed_factor(vx_mps: f64, vx_low_mps: f64) -> f64 {
     }
 }
 
+/// [`low_speed_factor`] of every lane (the same formula, its branch a select).
+#[inline(always)]
+pub(crate) fn low_speed_factor_of<T: Real, M: Math<T>>(vx_mps: T, vx_low_mps: T) -> T {
+    let v_low = vx_low_mps.max(T::splat(MIN_LOW_SPEED_MPS));
+    let v = vx_mps.abs();
+    let one = T::splat(1.0);
+    let faded = T::splat(0.5) * (one - M::cos(T::splat(std::f64::consts::PI) * v / v_low));
+    T::select(v.ge(v_low), one, faded)
+}
+
 /// Smooth sign of the rolling direction for rolling resistance: -1..1, linear below
 /// `vx_low_mps`, so a parked wheel has no rolling-resistance moment.
 pub fn rolling_direction(vx_mps: f64, vx_low_mps: f64) -> f64 {
-    (vx_mps / vx_low_mps.max(MIN_LOW_SPEED_MPS)).clamp(-1.0, 1.0)
+    rolling_direction_of(vx_mps, vx_low_mps)
+}
+
+/// [`rolling_direction`] of every lane.
+#[inline(always)]
+pub(crate) fn rolling_direction_of<T: Real>(vx_mps: T, vx_low_mps: T) -> T {
+    let one = T::splat(1.0);
+    (vx_mps / vx_low_mps.max(T::splat(MIN_LOW_SPEED_MPS))).clamp(-one, one)
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@ use crate::model::{
     PeakFriction, RelaxationLengths, Side, SlipMode, SlipStiffness, TireDescription, TireForces,
     TireInput, TireModel,
 };
-use crate::pac89::Pac89;
+use crate::pac89::{Pac89, Pac89Four};
 use crate::tir::TirFile;
 use crate::TireError;
 
@@ -58,32 +58,63 @@ impl Tire {
         }
     }
 
-    /// Evaluate four tires (a car's wheels) at once: the same forces as four
-    /// [`TireModel::evaluate`] calls (to the few 1e-16 relative of [`crate::elementary`]),
-    /// their pure-slip curves as lanes when the four are of one kind
-    /// ([`Pac89::evaluate_four`], [`MagicFormula::evaluate_four`]); a mix is evaluated one
-    /// by one.
-    pub fn evaluate_four(
-        tires: [&Tire; 4],
-        inputs: &[TireInput; 4],
-        mode: SlipMode,
-    ) -> [TireForces; 4] {
-        match tires {
-            [Tire::Pac89(a), Tire::Pac89(b), Tire::Pac89(c), Tire::Pac89(d)] => {
-                Pac89::evaluate_four([a, b, c, d], inputs, mode)
-            }
-            [Tire::MagicFormula(a), Tire::MagicFormula(b), Tire::MagicFormula(c), Tire::MagicFormula(d)] => {
-                MagicFormula::evaluate_four([a, b, c, d], inputs, mode)
-            }
-            _ => std::array::from_fn(|w| tires[w].evaluate(&inputs[w], mode)),
-        }
-    }
-
     fn inner(&self) -> &dyn TireModel {
         match self {
             Tire::Pac89(t) => t,
             Tire::MagicFormula(t) => t,
         }
+    }
+}
+
+/// Four tires, the wheels of a car (FL, FR, RL, RR: index 0..4), kept ready to be evaluated
+/// at once: the same forces as four [`TireModel::evaluate`] calls (to the few 1e-16
+/// relative by which the lane functions of [`crate::elementary`] differ from libm). Four
+/// PAC89 tires are evaluated as the four lanes of one formula ([`Pac89Four`]); four Magic
+/// Formula tires with their curves as lanes ([`MagicFormula::evaluate_four`]); a mix one by
+/// one.
+#[derive(Clone, Debug)]
+pub struct FourTires {
+    tires: [Tire; 4],
+    /// The four as lanes, when all are PAC89.
+    pac89: Option<Pac89Four>,
+}
+
+impl FourTires {
+    /// The four tires, mounted on their sides.
+    pub fn new(tires: [Tire; 4]) -> Self {
+        let pac89 = match &tires {
+            [Tire::Pac89(a), Tire::Pac89(b), Tire::Pac89(c), Tire::Pac89(d)] => {
+                Some(Pac89Four::new([a, b, c, d]))
+            }
+            _ => None,
+        };
+        Self { tires, pac89 }
+    }
+
+    /// The four tires.
+    pub fn tires(&self) -> &[Tire; 4] {
+        &self.tires
+    }
+
+    /// The forces of the four at their inputs (tire w at `inputs[w]`).
+    #[inline]
+    pub fn evaluate(&self, inputs: &[TireInput; 4], mode: SlipMode) -> [TireForces; 4] {
+        if let Some(four) = &self.pac89 {
+            return four.evaluate(inputs, mode);
+        }
+        match &self.tires {
+            [Tire::MagicFormula(a), Tire::MagicFormula(b), Tire::MagicFormula(c), Tire::MagicFormula(d)] => {
+                MagicFormula::evaluate_four([a, b, c, d], inputs, mode)
+            }
+            tires => std::array::from_fn(|w| tires[w].evaluate(&inputs[w], mode)),
+        }
+    }
+}
+
+impl std::ops::Index<usize> for FourTires {
+    type Output = Tire;
+    fn index(&self, w: usize) -> &Tire {
+        &self.tires[w]
     }
 }
 

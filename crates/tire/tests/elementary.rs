@@ -3,7 +3,7 @@
 //! must stay below 1e-12 (the bound under which the tire results do not move), and in fact
 //! stays below a few units in the last place, which is asserted too.
 
-use yawlab_tire::elementary::{self, REDUCTION_LIMIT};
+use yawlab_tire::elementary::{self, EXP_LIMIT, REDUCTION_LIMIT};
 
 /// The lane functions, one value at a time (each in lane 2 of a vector of its neighbours'
 /// values, so every lane position is exercised over the grid).
@@ -18,6 +18,9 @@ fn cos(x: f64) -> f64 {
 }
 fn tan(x: f64) -> f64 {
     elementary::tan(&[x, x, x, 3.0 * x])[2]
+}
+fn exp(x: f64) -> f64 {
+    elementary::exp(&[x, -x, 0.5 * x, x])[3]
 }
 fn magic_cos(x: f64) -> f64 {
     let (c, b, e) = ([1.1; 4], [8.0; 4], [0.6, -0.5, 0.6, -0.5]);
@@ -189,6 +192,49 @@ fn sin_cos_tan_match_libm_within_the_reduction_limit() {
         assert_eq!(far.0, 0.0, "{name} beyond the reduction limit");
         assert!(ours(f64::INFINITY).is_nan() && ours(f64::NAN).is_nan());
     }
+}
+
+#[test]
+fn exp_matches_libm_over_all_inputs() {
+    // The load decays of the tire formulas (exp(-a Fz), arguments of a few units), densely.
+    check(
+        "exp, [-20, 20]",
+        worst(linear(-20.0, 20.0, 2_000_000), exp, f64::exp),
+    );
+    check(
+        "exp, [-708, 708]",
+        worst(linear(-EXP_LIMIT, EXP_LIMIT, 1_000_000), exp, f64::exp),
+    );
+    check(
+        "exp, |x| in [1e-300, 708]",
+        worst(
+            logarithmic(-300, 2, 2_000).filter(|x| x.abs() <= EXP_LIMIT),
+            exp,
+            f64::exp,
+        ),
+    );
+    // Next to the multiples of ln(2)/2, where the reduction switches n.
+    let half_ln2 = std::f64::consts::LN_2 / 2.0;
+    let near: Vec<f64> = (-2040..2040)
+        .flat_map(|k| {
+            let x = k as f64 * half_ln2;
+            let b = x.to_bits();
+            [x, f64::from_bits(b.wrapping_sub(1)), f64::from_bits(b + 1)]
+        })
+        .filter(|x| x.abs() <= EXP_LIMIT)
+        .collect();
+    check(
+        "exp, near k ln(2)/2",
+        worst(near.into_iter(), exp, f64::exp),
+    );
+    // Beyond the limit (overflow, underflow to subnormals and zero) libm is called: identical.
+    for x in logarithmic(2, 300, 500).filter(|x| x.abs() > EXP_LIMIT) {
+        assert_eq!(exp(x).to_bits(), x.exp().to_bits(), "exp({x:e})");
+    }
+    assert!(exp(f64::NAN).is_nan());
+    assert_eq!(exp(f64::NEG_INFINITY), 0.0);
+    assert_eq!(exp(f64::INFINITY), f64::INFINITY);
+    assert_eq!(exp(0.0), 1.0);
 }
 
 #[test]

@@ -1,10 +1,10 @@
-//! Four wheels evaluated at once ([`Tire::evaluate_four`], the curves as lanes) give what four
+//! Four wheels evaluated at once ([`FourTires::evaluate`], as lanes) give what four
 //! single evaluations give, to the few 1e-16 relative by which the lane functions differ from
 //! libm, for every shipped property file: over loads (none, light, beyond the cap), slips
 //! (locked, spinning, sliding sideways), camber (zero in one lane), friction (none, ice, dry),
 //! low speed, both sides mounted, both slip modes.
 
-use yawlab_tire::{Side, SlipMode, Tire, TireInput, TireModel};
+use yawlab_tire::{FourTires, Side, SlipMode, Tire, TireInput, TireModel};
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/tir");
 
@@ -30,6 +30,7 @@ fn four_wheels_at_once_match_one_at_a_time() {
         let left = Tire::from_file(file).unwrap();
         let right = left.clone().mounted_on(Side::Right);
         let tires = [&left, &right, &left, &right];
+        let set = FourTires::new(tires.map(Tire::clone));
         let scale_n = left.nominal_load_n() / 4000.0;
         let mut worst = 0.0f64;
         let mut n = 0;
@@ -50,7 +51,7 @@ fn four_wheels_at_once_match_one_at_a_time() {
                         mu: if w == 3 { 0.8 * mu } else { mu },
                     });
                     for mode in [SlipMode::Combined, SlipMode::Pure] {
-                        let four = Tire::evaluate_four(tires, &inputs, mode);
+                        let four = set.evaluate(&inputs, mode);
                         for w in 0..4 {
                             let one = tires[w].evaluate(&inputs[w], mode);
                             let pairs = [

@@ -52,7 +52,7 @@
 use yawlab_tire::slip::low_speed_factor;
 use yawlab_tire::slip::rolling_direction;
 use yawlab_tire::transient::TransientSlip;
-use yawlab_tire::{RelaxationLengths, SlipMode, Tire, TireInput, TireModel};
+use yawlab_tire::{FourTires, RelaxationLengths, SlipMode, Tire, TireInput, TireModel};
 
 use crate::corner::{FL, FR, RL, RR};
 use crate::input::VehicleInput;
@@ -103,7 +103,7 @@ struct Derived {
 #[derive(Clone, Debug)]
 pub struct Vehicle {
     params: VehicleParams,
-    tires: [Tire; 4],
+    tires: FourTires,
     derived: Derived,
 }
 
@@ -154,12 +154,12 @@ impl Vehicle {
         crate::validate::validate(&params, &params.name)?;
         let derived = derive(&params, &front, &rear);
         use yawlab_tire::Side;
-        let tires = [
+        let tires = FourTires::new([
             front.clone().mounted_on(Side::Left),
             front.mounted_on(Side::Right),
             rear.clone().mounted_on(Side::Left),
             rear.mounted_on(Side::Right),
-        ];
+        ]);
         let mut v = Self {
             params,
             tires,
@@ -583,13 +583,7 @@ impl Vehicle {
             };
         }
 
-        let tires = [
-            &self.tires[0],
-            &self.tires[1],
-            &self.tires[2],
-            &self.tires[3],
-        ];
-        let all_forces = Tire::evaluate_four(tires, &inputs, SlipMode::Combined);
+        let all_forces = self.tires.evaluate(&inputs, SlipMode::Combined);
         for i in 0..4 {
             let tire = &self.tires[i];
             let (xi, yi) = d.position_m[i];

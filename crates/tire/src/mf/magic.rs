@@ -1,5 +1,7 @@
 //! The Magic Formula itself and the small numeric guards every part of the model uses.
 
+use crate::lanes::Real;
+
 /// Small number that keeps denominators away from zero (Pacejka's epsilon, book eq. 4.E6a;
 /// mfeval uses the same 1e-6 for eps_x, eps_y and eps_K).
 pub(crate) const EPS: f64 = 1e-6;
@@ -49,10 +51,18 @@ pub(crate) fn cos_atan(x: f64) -> f64 {
 /// `sin(2 atan(x)) = 2 x / (1 + x^2)` (PAC2002 / MF 5.2 cornering stiffness, eq. 4.E25).
 #[inline]
 pub(crate) fn sin_2atan(x: f64) -> f64 {
-    if x.abs() > 1e150 {
-        return 0.0;
-    }
-    2.0 * x / (1.0 + x * x)
+    sin_2atan_of(x)
+}
+
+/// [`sin_2atan`] of every lane (0 beyond |x| = 1e150, where `x^2` would overflow).
+#[inline(always)]
+pub(crate) fn sin_2atan_of<T: Real>(x: T) -> T {
+    let one = T::splat(1.0);
+    T::select(
+        x.abs().gt(T::splat(1e150)),
+        T::splat(0.0),
+        T::splat(2.0) * x / (one + x * x),
+    )
 }
 
 /// Sign with `sgn(0) = 0` (MATLAB's `sign`, used where mfeval uses it raw).

@@ -78,7 +78,7 @@ use self::lateral::Lateral;
 use self::lateral::PureLateral;
 use self::longitudinal::Longitudinal;
 use self::longitudinal::PureLongitudinal;
-pub(crate) use self::magic::{magic_cosine, magic_sine, sin_2atan};
+pub(crate) use self::magic::{magic_cosine, magic_sine, sin_2atan_of};
 use self::magic::{sgn1, CurvePoint};
 use self::overturning_rolling::OverturningRolling;
 use self::params::{any_nonzero, Family, General, Load};
