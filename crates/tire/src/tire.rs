@@ -168,32 +168,68 @@ impl TireModel for Tire {
             Tire::MagicFormula(t) => t.evaluate(input, mode),
         }
     }
+    #[inline]
     fn default_mode(&self) -> SlipMode {
-        self.inner().default_mode()
+        match self {
+            Tire::Pac89(t) => t.default_mode(),
+            Tire::MagicFormula(t) => t.default_mode(),
+        }
     }
+    #[inline]
     fn nominal_load_n(&self) -> f64 {
-        self.inner().nominal_load_n()
+        match self {
+            Tire::Pac89(t) => t.nominal_load_n(),
+            Tire::MagicFormula(t) => t.nominal_load_n(),
+        }
     }
+    #[inline]
     fn unloaded_radius_m(&self) -> f64 {
-        self.inner().unloaded_radius_m()
+        match self {
+            Tire::Pac89(t) => t.unloaded_radius_m(),
+            Tire::MagicFormula(t) => t.unloaded_radius_m(),
+        }
     }
+    #[inline]
     fn low_speed_threshold_mps(&self) -> f64 {
-        self.inner().low_speed_threshold_mps()
+        match self {
+            Tire::Pac89(t) => t.low_speed_threshold_mps(),
+            Tire::MagicFormula(t) => t.low_speed_threshold_mps(),
+        }
     }
+    #[inline]
     fn vertical_stiffness_n_per_m(&self) -> f64 {
-        self.inner().vertical_stiffness_n_per_m()
+        match self {
+            Tire::Pac89(t) => t.vertical_stiffness_n_per_m(),
+            Tire::MagicFormula(t) => t.vertical_stiffness_n_per_m(),
+        }
     }
+    #[inline]
     fn effective_rolling_radius_m(&self, fz_n: f64, omega_radps: f64) -> f64 {
-        self.inner().effective_rolling_radius_m(fz_n, omega_radps)
+        match self {
+            Tire::Pac89(t) => t.effective_rolling_radius_m(fz_n, omega_radps),
+            Tire::MagicFormula(t) => t.effective_rolling_radius_m(fz_n, omega_radps),
+        }
     }
+    #[inline]
     fn slip_stiffness(&self, fz_n: f64) -> SlipStiffness {
-        self.inner().slip_stiffness(fz_n)
+        match self {
+            Tire::Pac89(t) => t.slip_stiffness(fz_n),
+            Tire::MagicFormula(t) => t.slip_stiffness(fz_n),
+        }
     }
+    #[inline]
     fn peak_friction(&self, fz_n: f64) -> PeakFriction {
-        self.inner().peak_friction(fz_n)
+        match self {
+            Tire::Pac89(t) => t.peak_friction(fz_n),
+            Tire::MagicFormula(t) => t.peak_friction(fz_n),
+        }
     }
+    #[inline]
     fn relaxation_lengths(&self, fz_n: f64) -> RelaxationLengths {
-        self.inner().relaxation_lengths(fz_n)
+        match self {
+            Tire::Pac89(t) => t.relaxation_lengths(fz_n),
+            Tire::MagicFormula(t) => t.relaxation_lengths(fz_n),
+        }
     }
     fn describe(&self) -> TireDescription {
         self.inner().describe()

@@ -113,6 +113,8 @@ struct Commands {
     steer_rad: [f64; 4],
     /// Sine and cosine of each road-wheel angle (once per step, not per stage).
     steer_sin_cos: [(f64, f64); 4],
+    /// Sine and cosine of the road's grade (once per step).
+    grade_sin_cos: (f64, f64),
     mean_steer_rad: f64,
     drive_nm: [f64; 4],
     brake_nm: [f64; 4],
@@ -137,12 +139,12 @@ struct WheelKinematics {
     vx_low: f64,
 }
 
-/// Everything one evaluation of the equations produces.
+/// What one evaluation of the equations produces (besides the signals, written only when
+/// asked for).
 struct Evaluation {
     /// Relaxation lengths used for the tires, m.
     lengths: [RelaxationLengths; 4],
     rates: [f64; STATE_LEN],
-    outputs: VehicleOutputs,
     /// Torque on each wheel other than the brake, N*m (for the static brake hold).
     wheel_torque_nm: [f64; 4],
 }
@@ -264,7 +266,7 @@ impl Vehicle {
         road: &Road,
         dt_s: f64,
     ) -> VehicleOutputs {
-        let cmd = self.commands(input);
+        let cmd = self.commands(input, road);
         let mut start = *state;
         // Actuators without lag follow their command at once.
         if self.params.powertrain.time_constant_s <= 0.0 {
@@ -276,7 +278,8 @@ impl Vehicle {
         // A braked wheel that would stop within this step, and that the brake can hold, is
         // locked now: the stages then all see the static hold instead of a brake torque
         // that flips sign as the spin crosses zero (which would chatter).
-        let first = self.evaluate(&start, &cmd, road, None);
+        let mut outputs = VehicleOutputs::default();
+        let first = self.evaluate(&start, &cmd, road, None, Some(&mut outputs));
         let lengths = first.lengths;
         let mut k1 = first.rates;
         let mut locked_any = false;
@@ -293,16 +296,18 @@ impl Vehicle {
             }
         }
         if locked_any {
-            k1 = self.evaluate(&start, &cmd, road, Some(&lengths)).rates;
+            k1 = self
+                .evaluate(&start, &cmd, road, Some(&lengths), None)
+                .rates;
         }
         let x0 = start.to_array();
         let t0 = start.time_s;
         let s2 = VehicleState::from_array(&axpy(&x0, &k1, 0.5 * dt_s), t0 + 0.5 * dt_s);
-        let k2 = self.evaluate(&s2, &cmd, road, Some(&lengths)).rates;
+        let k2 = self.evaluate(&s2, &cmd, road, Some(&lengths), None).rates;
         let s3 = VehicleState::from_array(&axpy(&x0, &k2, 0.5 * dt_s), t0 + 0.5 * dt_s);
-        let k3 = self.evaluate(&s3, &cmd, road, Some(&lengths)).rates;
+        let k3 = self.evaluate(&s3, &cmd, road, Some(&lengths), None).rates;
         let s4 = VehicleState::from_array(&axpy(&x0, &k3, dt_s), t0 + dt_s);
-        let k4 = self.evaluate(&s4, &cmd, road, Some(&lengths)).rates;
+        let k4 = self.evaluate(&s4, &cmd, road, Some(&lengths), None).rates;
         let mut x1 = x0;
         for j in 0..STATE_LEN {
             x1[j] += dt_s / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
@@ -317,8 +322,13 @@ impl Vehicle {
             if start.brake_torque_nm[i] > 0.0
                 && (reversed
                     || broke_free && {
-                        let e =
-                            self.evaluate(&next.with_wheel_locked(i), &cmd, road, Some(&lengths));
+                        let e = self.evaluate(
+                            &next.with_wheel_locked(i),
+                            &cmd,
+                            road,
+                            Some(&lengths),
+                            None,
+                        );
                         e.wheel_torque_nm[i].abs() <= next.brake_torque_nm[i]
                     })
             {
@@ -333,7 +343,7 @@ impl Vehicle {
         }
         self.limit_slip_at_low_speed(&mut next);
         *state = next;
-        first.outputs
+        outputs
     }
 
     /// Advance many vehicles (same parameters and road) by one step each: `states[i]` with
@@ -357,8 +367,10 @@ impl Vehicle {
         input: &VehicleInput,
         road: &Road,
     ) -> VehicleOutputs {
-        let cmd = self.commands(input);
-        self.evaluate(state, &cmd, road, None).outputs
+        let cmd = self.commands(input, road);
+        let mut outputs = VehicleOutputs::default();
+        self.evaluate(state, &cmd, road, None, Some(&mut outputs));
+        outputs
     }
 
     /// Time derivative of the integrated states at a state with given inputs, in the order
@@ -369,8 +381,8 @@ impl Vehicle {
         input: &VehicleInput,
         road: &Road,
     ) -> [f64; STATE_LEN] {
-        let cmd = self.commands(input);
-        self.evaluate(state, &cmd, road, None).rates
+        let cmd = self.commands(input, road);
+        self.evaluate(state, &cmd, road, None, None).rates
     }
 
     /// Kinetic energy of the vehicle (translation, yaw, roll, pitch, wheel spin, and the
@@ -405,8 +417,9 @@ impl Vehicle {
             - ms_g * d.pitch_arm_m * (1.0 - s.pitch_rad.cos())
     }
 
-    /// Clamp and distribute the commands, and turn the steering into road-wheel angles.
-    fn commands(&self, u: &VehicleInput) -> Commands {
+    /// Clamp and distribute the commands, turn the steering into road-wheel angles, and take
+    /// what the step needs of the road's grade.
+    fn commands(&self, u: &VehicleInput, road: &Road) -> Commands {
         let p = &self.params;
         let max_steer = p.steering.max_road_wheel_angle_rad;
         let driver = finite_or_zero(u.steering_wheel_angle_rad) / p.steering.ratio;
@@ -448,14 +461,15 @@ impl Vehicle {
         Commands {
             steer_rad,
             steer_sin_cos: steer_rad.map(f64::sin_cos),
+            grade_sin_cos: road.grade_rad.sin_cos(),
             mean_steer_rad: mean,
             drive_nm: drive,
             brake_nm: brake,
         }
     }
 
-    /// The equations of motion at one state.
-    /// `lengths`: the tires' relaxation lengths to use; `None` computes them at this
+    /// The equations of motion at one state; the signals there are written into `outputs`
+    /// when it is given. `lengths`: the tires' relaxation lengths to use; `None` computes them at this
     /// state's loads (the RK4 stages of a step share the first stage's: the loads hardly
     /// change within a step, and the tire's relaxation-length formula is costly).
     fn evaluate(
@@ -464,6 +478,7 @@ impl Vehicle {
         cmd: &Commands,
         road: &Road,
         lengths: Option<&[RelaxationLengths; 4]>,
+        mut outputs: Option<&mut VehicleOutputs>,
     ) -> Evaluation {
         let p = &self.params;
         let d = &self.derived;
@@ -480,7 +495,7 @@ impl Vehicle {
             downforce * (1.0 - p.aero.downforce_front_share),
         ];
         // Grade along world x: gravity's components in the body frame.
-        let (sin_grade, cos_grade) = road.grade_rad.sin_cos();
+        let (sin_grade, cos_grade) = cmd.grade_sin_cos;
         let grade_x = -m * GRAVITY_MPS2 * sin_grade * cos_yaw;
         let grade_y = m * GRAVITY_MPS2 * sin_grade * sin_yaw;
 
@@ -529,7 +544,6 @@ impl Vehicle {
 
         // Tires.
         let mut rates = [0.0; STATE_LEN];
-        let mut wheels = WheelOutputs::default();
         let mut sum_fx = 0.0;
         let mut sum_fy = 0.0;
         let mut sum_mz = 0.0;
@@ -661,17 +675,20 @@ impl Vehicle {
                 rates[26 + i] = (cmd.brake_nm[i] - s.brake_torque_nm[i]) / tau_b;
             }
 
-            wheels.steer_angle_rad[i] = cmd.steer_rad[i];
-            wheels.speed_radps[i] = omega;
-            wheels.kappa[i] = kappa;
-            wheels.alpha_rad[i] = alpha;
-            wheels.fz_n[i] = fz[i];
-            wheels.fx_n[i] = fx_n;
-            wheels.fy_n[i] = fy_n;
-            wheels.mz_nm[i] = f.mz_nm;
-            wheels.mu[i] = mu;
-            wheels.drive_torque_nm[i] = s.drive_torque_nm[i];
-            wheels.brake_torque_nm[i] = brake;
+            if let Some(out) = outputs.as_deref_mut() {
+                let wheels: &mut WheelOutputs = &mut out.wheels;
+                wheels.steer_angle_rad[i] = cmd.steer_rad[i];
+                wheels.speed_radps[i] = omega;
+                wheels.kappa[i] = kappa;
+                wheels.alpha_rad[i] = alpha;
+                wheels.fz_n[i] = fz[i];
+                wheels.fx_n[i] = fx_n;
+                wheels.fy_n[i] = fy_n;
+                wheels.mz_nm[i] = f.mz_nm;
+                wheels.mu[i] = mu;
+                wheels.drive_torque_nm[i] = s.drive_torque_nm[i];
+                wheels.brake_torque_nm[i] = brake;
+            }
         }
 
         // Planar motion coupled with roll and pitch of the sprung mass (module doc): the
@@ -709,28 +726,29 @@ impl Vehicle {
         rates[30] = (ax - ax_l) / LOAD_TRANSFER_LAG_S;
         rates[31] = (ay - ay_l) / LOAD_TRANSFER_LAG_S;
 
-        let outputs = VehicleOutputs {
-            time_s: s.time_s,
-            x_m: s.x_m,
-            y_m: s.y_m,
-            yaw_rad: s.yaw_rad,
-            vx_mps: s.vx_mps,
-            vy_mps: s.vy_mps,
-            speed_mps: s.speed_mps(),
-            yaw_rate_radps: s.yaw_rate_radps,
-            yaw_acceleration_radps2: yaw_acc,
-            sideslip_rad: s.sideslip_rad(),
-            ax_mps2: ax,
-            ay_mps2: ay,
-            roll_rad: s.roll_rad,
-            pitch_rad: s.pitch_rad,
-            road_wheel_angle_rad: cmd.mean_steer_rad,
-            drag_n: drag,
-            wheels,
-        };
+        if let Some(out) = outputs {
+            *out = VehicleOutputs {
+                time_s: s.time_s,
+                x_m: s.x_m,
+                y_m: s.y_m,
+                yaw_rad: s.yaw_rad,
+                vx_mps: s.vx_mps,
+                vy_mps: s.vy_mps,
+                speed_mps: s.speed_mps(),
+                yaw_rate_radps: s.yaw_rate_radps,
+                yaw_acceleration_radps2: yaw_acc,
+                sideslip_rad: s.sideslip_rad(),
+                ax_mps2: ax,
+                ay_mps2: ay,
+                roll_rad: s.roll_rad,
+                pitch_rad: s.pitch_rad,
+                road_wheel_angle_rad: cmd.mean_steer_rad,
+                drag_n: drag,
+                wheels: out.wheels,
+            };
+        }
         Evaluation {
             rates,
-            outputs,
             wheel_torque_nm: wheel_torque,
             lengths: used_lengths,
         }
