@@ -294,6 +294,8 @@ pub trait Math<T> {
     fn cos(x: T) -> T;
     /// `tan` of every lane (rad).
     fn tan(x: T) -> T;
+    /// `atan` of every lane (rad).
+    fn atan(x: T) -> T;
     /// The Magic Formula `d sin(c atan(b x - e (b x - atan(b x))))` of six curves.
     fn magic_sine6(d: &[T; 6], c: &[T; 6], b: &[T; 6], e: &[T; 6], x: &[T; 6]) -> [T; 6];
 }
@@ -313,6 +315,10 @@ impl Math<f64> for Libm {
     #[inline(always)]
     fn tan(x: f64) -> f64 {
         x.tan()
+    }
+    #[inline(always)]
+    fn atan(x: f64) -> f64 {
+        x.atan()
     }
     #[inline(always)]
     fn magic_sine6(
@@ -338,6 +344,10 @@ impl Math<F4> for Libm {
     #[inline(always)]
     fn tan(x: F4) -> F4 {
         x.map(f64::tan)
+    }
+    #[inline(always)]
+    fn atan(x: F4) -> F4 {
+        x.map(f64::atan)
     }
     #[inline(always)]
     fn magic_sine6(d: &[F4; 6], c: &[F4; 6], b: &[F4; 6], e: &[F4; 6], x: &[F4; 6]) -> [F4; 6] {
@@ -380,6 +390,11 @@ impl Math<F4> for Avx2 {
     fn tan(x: F4) -> F4 {
         // SAFETY: as in `exp`.
         F4(unsafe { crate::elementary::avx2::trig::<WIDTH, { crate::elementary::TAN_OF }>(&x.0) })
+    }
+    #[inline(always)]
+    fn atan(x: F4) -> F4 {
+        // SAFETY: as in `exp`.
+        F4(unsafe { crate::elementary::avx2::atan(&x.0) })
     }
     #[inline(always)]
     fn magic_sine6(d: &[F4; 6], c: &[F4; 6], b: &[F4; 6], e: &[F4; 6], x: &[F4; 6]) -> [F4; 6] {

@@ -125,6 +125,8 @@ struct Inputs<T> {
     fz_n: T,
     kappa: T,
     alpha_rad: T,
+    /// `tan(alpha_rad)` when the caller has it (the slip angle came from its tangent).
+    tan_alpha: Option<T>,
     gamma_rad: T,
     vx_mps: T,
     mu: T,
@@ -233,7 +235,7 @@ fn aligning<T: Real>(k: &Coefficients<T>, fz: T, g: T, mu: T, fade: T, decay: T)
 /// An evaluation on the measured side (module doc), for one tire or four in lanes: every
 /// branch of the formulas is a select, so each lane gets what a scalar evaluation gives.
 #[inline(always)]
-fn forces<T: Real, M: Math<T>>(k: &Coefficients<T>, i: &Inputs<T>, mode: SlipMode) -> Forces<T> {
+fn forces_of<T: Real, M: Math<T>>(k: &Coefficients<T>, i: &Inputs<T>, mode: SlipMode) -> Forces<T> {
     let (zero, one) = (T::splat(0.0), T::splat(1.0));
     let fz_n = i.fz_n;
     // No load (or NaN): no force at all; no friction (or NaN): only the load and rolling
@@ -288,7 +290,8 @@ fn forces<T: Real, M: Math<T>>(k: &Coefficients<T>, i: &Inputs<T>, mode: SlipMod
                 peak_x_n: lon.d.abs(),
                 peak_y_n: lat.d.abs(),
             };
-            let comb = friction_ellipse(i.kappa, M::tan(i.alpha_rad), &pure);
+            let tan_alpha = i.tan_alpha.unwrap_or_else(|| M::tan(i.alpha_rad));
+            let comb = friction_ellipse(i.kappa, tan_alpha, &pure);
             let mz_zero = -mz_zero;
             let mz = mz_zero + comb.factor_y * (mz0 - mz_zero);
             let deflection_m = comb.fy_n / k.lateral_stiffness_n_per_m;
@@ -334,55 +337,73 @@ impl Pac89Four {
         }
     }
 
-    /// The forces of the four tires at their inputs.
-    pub fn evaluate(&self, inputs: &[TireInput; 4], mode: SlipMode) -> [TireForces; 4] {
+    /// The forces of the four tires at their inputs. With `tan_alpha` the slip angles are
+    /// `atan(tan_alpha)` (lanes), written into the inputs' `alpha_rad` (which is not read).
+    pub fn evaluate(
+        &self,
+        inputs: &mut [TireInput; 4],
+        tan_alpha: Option<&[f64; 4]>,
+        mode: SlipMode,
+        forces: &mut [TireForces; 4],
+    ) {
         #[cfg(target_arch = "x86_64")]
         if let Some(avx2) = Avx2::detect() {
-            return self.evaluate_avx2(avx2, inputs, mode);
+            #[target_feature(enable = "avx2,fma")]
+            fn run(
+                four: &Pac89Four,
+                inputs: &mut [TireInput; 4],
+                tan_alpha: Option<&[f64; 4]>,
+                mode: SlipMode,
+                forces: &mut [TireForces; 4],
+            ) {
+                four.evaluate_with::<Avx2>(inputs, tan_alpha, mode, forces)
+            }
+            let _proof = avx2;
+            // SAFETY: `Avx2::detect` found AVX2 and FMA on this CPU.
+            return unsafe { run(self, inputs, tan_alpha, mode, forces) };
         }
-        self.evaluate_with::<Libm>(inputs, mode)
-    }
-
-    /// [`Pac89Four::evaluate`] compiled for AVX2 and FMA (the proof `Avx2` says the CPU has
-    /// them).
-    #[cfg(target_arch = "x86_64")]
-    #[inline(never)]
-    fn evaluate_avx2(&self, _: Avx2, inputs: &[TireInput; 4], mode: SlipMode) -> [TireForces; 4] {
-        #[target_feature(enable = "avx2,fma")]
-        fn run(four: &Pac89Four, inputs: &[TireInput; 4], mode: SlipMode) -> [TireForces; 4] {
-            four.evaluate_with::<Avx2>(inputs, mode)
-        }
-        // SAFETY: an `Avx2` exists only where the CPU has AVX2 and FMA.
-        unsafe { run(self, inputs, mode) }
+        self.evaluate_with::<Libm>(inputs, tan_alpha, mode, forces)
     }
 
     #[inline(always)]
     fn evaluate_with<M: Math<F4>>(
         &self,
-        inputs: &[TireInput; 4],
+        inputs: &mut [TireInput; 4],
+        tan_alpha: Option<&[f64; 4]>,
         mode: SlipMode,
-    ) -> [TireForces; 4] {
+        forces: &mut [TireForces; 4],
+    ) {
         let mirrored = self.mirrored;
         let flip = |v: F4| F4::select(mirrored, -v, v);
+        let tan_alpha = tan_alpha.map(|t| F4(*t));
+        if let Some(t) = tan_alpha {
+            let alpha = M::atan(t);
+            for (input, a) in inputs.iter_mut().zip(alpha.0) {
+                input.alpha_rad = a;
+            }
+        }
         let lane = |f: fn(&TireInput) -> f64| F4::from_fn(|w| f(&inputs[w]));
         let i = Inputs {
             fz_n: lane(|i| i.fz_n),
             kappa: lane(|i| i.kappa),
             alpha_rad: flip(lane(|i| i.alpha_rad)),
+            tan_alpha: tan_alpha.map(flip),
             gamma_rad: flip(lane(|i| i.gamma_rad)),
             vx_mps: lane(|i| i.vx_mps),
             mu: lane(|i| i.mu),
         };
-        let f = forces::<F4, M>(&self.k, &i, mode);
+        let f = forces_of::<F4, M>(&self.k, &i, mode);
         let (fy, mx, mz) = (flip(f.fy_n), flip(f.mx_nm), flip(f.mz_nm));
-        std::array::from_fn(|w| TireForces {
-            fx_n: f.fx_n.0[w],
-            fy_n: fy.0[w],
-            fz_n: f.fz_n.0[w],
-            mx_nm: mx.0[w],
-            my_nm: f.my_nm.0[w],
-            mz_nm: mz.0[w],
-        })
+        for (w, out) in forces.iter_mut().enumerate() {
+            *out = TireForces {
+                fx_n: f.fx_n.0[w],
+                fy_n: fy.0[w],
+                fz_n: f.fz_n.0[w],
+                mx_nm: mx.0[w],
+                my_nm: f.my_nm.0[w],
+                mz_nm: mz.0[w],
+            };
+        }
     }
 }
 
@@ -509,11 +530,12 @@ impl Pac89 {
             fz_n: input.fz_n,
             kappa: input.kappa,
             alpha_rad: input.alpha_rad,
+            tan_alpha: None,
             gamma_rad: input.gamma_rad,
             vx_mps: input.vx_mps,
             mu: input.mu,
         };
-        let f = forces::<f64, Libm>(&self.k, &i, mode);
+        let f = forces_of::<f64, Libm>(&self.k, &i, mode);
         TireForces {
             fx_n: f.fx_n,
             fy_n: f.fy_n,

@@ -100,8 +100,37 @@ impl FourTires {
     #[inline]
     pub fn evaluate(&self, inputs: &[TireInput; 4], mode: SlipMode) -> [TireForces; 4] {
         if let Some(four) = &self.pac89 {
-            return four.evaluate(inputs, mode);
+            let mut forces = [TireForces::ZERO; 4];
+            four.evaluate(&mut inputs.clone(), None, mode, &mut forces);
+            return forces;
         }
+        self.evaluate_others(inputs, mode)
+    }
+
+    /// [`FourTires::evaluate`] for slip angles given by their tangents (the states of
+    /// transient slip, [`crate::transient::TransientSlip::tan_alpha`]): the slip angles
+    /// `atan(tan_alpha[w])` are written into the inputs' `alpha_rad`, then the forces are
+    /// evaluated. Four PAC89 tires take the atan as lanes, and the tangent as it is.
+    #[inline]
+    pub fn evaluate_at_slip_tangents(
+        &self,
+        inputs: &mut [TireInput; 4],
+        tan_alpha: &[f64; 4],
+        mode: SlipMode,
+    ) -> [TireForces; 4] {
+        if let Some(four) = &self.pac89 {
+            let mut forces = [TireForces::ZERO; 4];
+            four.evaluate(inputs, Some(tan_alpha), mode, &mut forces);
+            return forces;
+        }
+        for (input, t) in inputs.iter_mut().zip(tan_alpha) {
+            input.alpha_rad = t.atan();
+        }
+        self.evaluate_others(inputs, mode)
+    }
+
+    /// Four tires that are not all PAC89.
+    fn evaluate_others(&self, inputs: &[TireInput; 4], mode: SlipMode) -> [TireForces; 4] {
         match &self.tires {
             [Tire::MagicFormula(a), Tire::MagicFormula(b), Tire::MagicFormula(c), Tire::MagicFormula(d)] => {
                 MagicFormula::evaluate_four([a, b, c, d], inputs, mode)

@@ -85,3 +85,60 @@ fn four_wheels_at_once_match_one_at_a_time() {
         );
     }
 }
+
+/// Slip angles given by their tangents (transient slip) give the forces at `atan(tan_alpha)`,
+/// and that slip angle back, for every shipped file (PAC89 as lanes, the others one by one).
+#[test]
+fn slip_tangents_give_the_forces_at_their_angles() {
+    let mut files: Vec<_> = std::fs::read_dir(DATA)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "tir"))
+        .collect();
+    files.sort();
+    for file in &files {
+        let left = Tire::from_file(file).unwrap();
+        let right = left.clone().mounted_on(Side::Right);
+        let set = FourTires::new([left.clone(), right.clone(), left.clone(), right]);
+        let fz = left.nominal_load_n();
+        for tan in [
+            [0.0, -0.0, 1e-9, -1e-9],
+            [0.05, -0.1, 0.3, -1.5],
+            [20.0, -3.0, 0.7, 1e6],
+        ] {
+            let mut inputs: [TireInput; 4] = std::array::from_fn(|w| TireInput {
+                fz_n: fz * (0.6 + 0.2 * w as f64),
+                kappa: 0.02 * w as f64 - 0.03,
+                alpha_rad: 99.0,
+                gamma_rad: 0.01,
+                vx_mps: 20.0,
+                mu: 0.9,
+            });
+            let forces = set.evaluate_at_slip_tangents(&mut inputs, &tan, SlipMode::Combined);
+            for w in 0..4 {
+                let alpha = tan[w].atan();
+                let d = ((inputs[w].alpha_rad - alpha) / alpha.abs().max(1e-300)).abs();
+                assert!(
+                    d < 1e-15,
+                    "{file:?} wheel {w}: {} vs {alpha}",
+                    inputs[w].alpha_rad
+                );
+                let one = set[w].evaluate(
+                    &TireInput {
+                        alpha_rad: alpha,
+                        ..inputs[w]
+                    },
+                    SlipMode::Combined,
+                );
+                for (a, b) in [
+                    (forces[w].fx_n, one.fx_n),
+                    (forces[w].fy_n, one.fy_n),
+                    (forces[w].mx_nm, one.mx_nm),
+                    (forces[w].mz_nm, one.mz_nm),
+                ] {
+                    assert!((a - b).abs() < 1e-13 * fz, "{file:?} wheel {w}: {a} vs {b}");
+                }
+            }
+        }
+    }
+}

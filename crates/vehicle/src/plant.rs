@@ -568,8 +568,9 @@ impl Vehicle {
             let re = tire.effective_rolling_radius_m(fz[i], omega);
             let vsx = vcx - omega * re;
             let vx_low = tire.low_speed_threshold_mps();
+            // With transient slip the slip angle is atan of the state, taken with the tires.
             let (kappa, alpha) = if relax {
-                s.tire_slip[i].slip()
+                (s.tire_slip[i].kappa, 0.0)
             } else {
                 let den = vcx.abs().max(vx_low);
                 (-vsx / den, (vcy / den).atan())
@@ -597,7 +598,13 @@ impl Vehicle {
             };
         }
 
-        let all_forces = self.tires.evaluate(&inputs, SlipMode::Combined);
+        let all_forces = if relax {
+            let tan_alpha = std::array::from_fn(|i| s.tire_slip[i].tan_alpha);
+            self.tires
+                .evaluate_at_slip_tangents(&mut inputs, &tan_alpha, SlipMode::Combined)
+        } else {
+            self.tires.evaluate(&inputs, SlipMode::Combined)
+        };
         for i in 0..4 {
             let tire = &self.tires[i];
             let (xi, yi) = d.position_m[i];
