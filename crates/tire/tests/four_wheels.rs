@@ -8,14 +8,20 @@ use yawlab_tire::{FourTires, Side, SlipMode, Tire, TireInput, TireModel};
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/tir");
 
-#[test]
-fn four_wheels_at_once_match_one_at_a_time() {
+/// Every shipped property file, sorted.
+fn shipped_files() -> Vec<std::path::PathBuf> {
     let mut files: Vec<_> = std::fs::read_dir(DATA)
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "tir"))
         .collect();
     files.sort();
+    files
+}
+
+#[test]
+fn four_wheels_at_once_match_one_at_a_time() {
+    let files = shipped_files();
     assert!(files.len() >= 6, "{files:?}");
     let loads: [f64; 6] = [0.0, 30.0, 800.0, 4000.0, 7500.0, 40_000.0];
     let slips = [
@@ -90,12 +96,7 @@ fn four_wheels_at_once_match_one_at_a_time() {
 /// and that slip angle back, for every shipped file (PAC89 as lanes, the others one by one).
 #[test]
 fn slip_tangents_give_the_forces_at_their_angles() {
-    let mut files: Vec<_> = std::fs::read_dir(DATA)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "tir"))
-        .collect();
-    files.sort();
+    let files = shipped_files();
     for file in &files {
         let left = Tire::from_file(file).unwrap();
         let right = left.clone().mounted_on(Side::Right);
