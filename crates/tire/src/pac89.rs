@@ -100,6 +100,10 @@ struct Coefficients<T: Real> {
     lateral_stiffness_n_per_m: T,
     /// Whether LATERAL_STIFFNESS is given (the contact-patch deflection terms are added).
     has_lateral_stiffness: T::Mask,
+    /// LONGITUDINAL_STIFFNESS, N/m (1 where absent, and then unused).
+    longitudinal_stiffness_n_per_m: T,
+    /// Whether LONGITUDINAL_STIFFNESS is given (else sigma_kappa = 0.5 R0).
+    has_longitudinal_stiffness: T::Mask,
 }
 
 impl Coefficients<F4> {
@@ -116,6 +120,8 @@ impl Coefficients<F4> {
             vx_low_mps: lanes(&|k| k.vx_low_mps),
             lateral_stiffness_n_per_m: lanes(&|k| k.lateral_stiffness_n_per_m),
             has_lateral_stiffness: M4::from_bools(k.map(|k| k.has_lateral_stiffness)),
+            longitudinal_stiffness_n_per_m: lanes(&|k| k.longitudinal_stiffness_n_per_m),
+            has_longitudinal_stiffness: M4::from_bools(k.map(|k| k.has_longitudinal_stiffness)),
         }
     }
 }
@@ -230,6 +236,41 @@ fn aligning<T: Real>(k: &Coefficients<T>, fz: T, g: T, mu: T, fade: T, decay: T)
         sh: fade * (k[11] * g + k[12] * fz + k[13]),
         sv: fade * mu * ((k[14] * fz * fz + k[15] * fz) * g + k[16] * fz + k[17] * low_load(fz)),
     }
+}
+
+/// The slip stiffnesses at load `fz_n` (N): longitudinal, N per unit slip, and cornering,
+/// N/rad (`BCD` of Fx and Fy at no camber, full friction).
+#[inline(always)]
+fn slip_stiffness_of<T: Real, M: Math<T>>(k: &Coefficients<T>, fz_n: T) -> (T, T) {
+    let (zero, one) = (T::splat(0.0), T::splat(1.0));
+    let fz = fz_n.max(zero) / T::splat(1000.0);
+    let lat = lateral(k, fz, zero, one, one);
+    let lon = longitudinal(k, fz, one, one, M::exp(-k.b[5] * fz));
+    // N/% -> N per unit slip; N/deg -> N/rad.
+    (
+        lon.b * lon.c * lon.d * T::splat(100.0),
+        lat.b * lat.c * lat.d * T::splat(DEG_PER_RAD),
+    )
+}
+
+/// The relaxation lengths at load `fz_n` (N), m: longitudinal and lateral, the slip
+/// stiffnesses over the carcass stiffnesses, else 0.5 R0 and R0 (module doc).
+#[inline(always)]
+fn relaxation_lengths_of<T: Real, M: Math<T>>(k: &Coefficients<T>, fz_n: T) -> (T, T) {
+    let (kx, ky) = slip_stiffness_of::<T, M>(k, fz_n);
+    let r0 = k.unloaded_radius_m;
+    (
+        T::select(
+            k.has_longitudinal_stiffness,
+            kx / k.longitudinal_stiffness_n_per_m,
+            T::splat(0.5) * r0,
+        ),
+        T::select(
+            k.has_lateral_stiffness,
+            ky / k.lateral_stiffness_n_per_m,
+            r0,
+        ),
+    )
 }
 
 /// An evaluation on the measured side (module doc), for one tire or four in lanes: every
@@ -363,6 +404,29 @@ impl Pac89Four {
             return unsafe { run(self, inputs, tan_alpha, mode, forces) };
         }
         self.evaluate_with::<Libm>(inputs, tan_alpha, mode, forces)
+    }
+
+    /// The four tires' relaxation lengths at their loads `fz_n` (N).
+    pub fn relaxation_lengths(&self, fz_n: &[f64; 4]) -> [RelaxationLengths; 4] {
+        #[inline(always)]
+        fn with<M: Math<F4>>(four: &Pac89Four, fz_n: &[f64; 4]) -> [RelaxationLengths; 4] {
+            let (x, y) = relaxation_lengths_of::<F4, M>(&four.k, F4(*fz_n));
+            std::array::from_fn(|w| RelaxationLengths {
+                longitudinal_m: x.0[w],
+                lateral_m: y.0[w],
+            })
+        }
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = Avx2::detect() {
+            #[target_feature(enable = "avx2,fma")]
+            fn run(four: &Pac89Four, fz_n: &[f64; 4]) -> [RelaxationLengths; 4] {
+                with::<Avx2>(four, fz_n)
+            }
+            let _proof = avx2;
+            // SAFETY: `Avx2::detect` found AVX2 and FMA on this CPU.
+            return unsafe { run(self, fz_n) };
+        }
+        with::<Libm>(self, fz_n)
     }
 
     #[inline(always)]
@@ -504,6 +568,8 @@ impl Pac89 {
                 vx_low_mps,
                 lateral_stiffness_n_per_m: lateral_stiffness_n_per_m.unwrap_or(1.0),
                 has_lateral_stiffness: lateral_stiffness_n_per_m.is_some(),
+                longitudinal_stiffness_n_per_m: longitudinal_stiffness_n_per_m.unwrap_or(1.0),
+                has_longitudinal_stiffness: longitudinal_stiffness_n_per_m.is_some(),
             },
             vertical_stiffness_n_per_m,
             lateral_stiffness_n_per_m,
@@ -588,13 +654,10 @@ impl TireModel for Pac89 {
     }
 
     fn slip_stiffness(&self, fz_n: f64) -> SlipStiffness {
-        let fz = fz_n.max(0.0) / 1000.0;
-        let lat = lateral(&self.k, fz, 0.0, 1.0, 1.0);
-        let lon = longitudinal(&self.k, fz, 1.0, 1.0, (-self.k.b[5] * fz).exp());
+        let (longitudinal_n, cornering_n_per_rad) = slip_stiffness_of::<f64, Libm>(&self.k, fz_n);
         SlipStiffness {
-            // N/% -> N per unit slip; N/deg -> N/rad.
-            longitudinal_n: lon.b * lon.c * lon.d * 100.0,
-            cornering_n_per_rad: lat.b * lat.c * lat.d * DEG_PER_RAD,
+            longitudinal_n,
+            cornering_n_per_rad,
         }
     }
 
@@ -607,15 +670,10 @@ impl TireModel for Pac89 {
     }
 
     fn relaxation_lengths(&self, fz_n: f64) -> RelaxationLengths {
-        let k = self.slip_stiffness(fz_n);
-        let r0 = self.k.unloaded_radius_m;
+        let (longitudinal_m, lateral_m) = relaxation_lengths_of::<f64, Libm>(&self.k, fz_n);
         RelaxationLengths {
-            longitudinal_m: self
-                .longitudinal_stiffness_n_per_m
-                .map_or(0.5 * r0, |c| k.longitudinal_n / c),
-            lateral_m: self
-                .lateral_stiffness_n_per_m
-                .map_or(r0, |c| k.cornering_n_per_rad / c),
+            longitudinal_m,
+            lateral_m,
         }
     }
 

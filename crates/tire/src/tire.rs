@@ -129,6 +129,16 @@ impl FourTires {
         self.evaluate_others(inputs, mode)
     }
 
+    /// The four tires' relaxation lengths at their loads `fz_n` (N), as
+    /// [`TireModel::relaxation_lengths`] gives them (four PAC89 tires as lanes).
+    #[inline]
+    pub fn relaxation_lengths(&self, fz_n: &[f64; 4]) -> [RelaxationLengths; 4] {
+        match &self.pac89 {
+            Some(four) => four.relaxation_lengths(fz_n),
+            None => std::array::from_fn(|w| self.tires[w].relaxation_lengths(fz_n[w])),
+        }
+    }
+
     /// Four tires that are not all PAC89.
     fn evaluate_others(&self, inputs: &[TireInput; 4], mode: SlipMode) -> [TireForces; 4] {
         match &self.tires {

@@ -143,3 +143,36 @@ fn slip_tangents_give_the_forces_at_their_angles() {
         }
     }
 }
+
+/// The four tires' relaxation lengths at once are each tire's, for every shipped file.
+#[test]
+fn relaxation_lengths_at_once_match_one_at_a_time() {
+    for file in &shipped_files() {
+        let left = Tire::from_file(file).unwrap();
+        let right = left.clone().mounted_on(Side::Right);
+        let set = FourTires::new([left.clone(), right.clone(), left.clone(), right]);
+        let fz0 = left.nominal_load_n();
+        for scale in [0.0, 0.01, 0.25, 1.0, 2.5, 12.0] {
+            let fz = [
+                scale * fz0,
+                0.5 * scale * fz0,
+                1.5 * scale * fz0,
+                2.0 * scale * fz0,
+            ];
+            let four = set.relaxation_lengths(&fz);
+            for w in 0..4 {
+                let one = set[w].relaxation_lengths(fz[w]);
+                for (a, b) in [
+                    (four[w].longitudinal_m, one.longitudinal_m),
+                    (four[w].lateral_m, one.lateral_m),
+                ] {
+                    assert!(
+                        (a - b).abs() <= 1e-15 * b.abs(),
+                        "{file:?} wheel {w} at {} N: {a} vs {b}",
+                        fz[w]
+                    );
+                }
+            }
+        }
+    }
+}

@@ -598,6 +598,16 @@ impl Vehicle {
             };
         }
 
+        if relax {
+            // Lengths at no less than a quarter of the static load: a lifting wheel would
+            // otherwise relax faster than the step can follow.
+            used_lengths = match lengths {
+                Some(l) => *l,
+                None => self.tires.relaxation_lengths(&std::array::from_fn(|i| {
+                    fz[i].max(0.25 * d.static_load_n[i])
+                })),
+            };
+        }
         let all_forces = if relax {
             let tan_alpha = std::array::from_fn(|i| s.tire_slip[i].tan_alpha);
             self.tires
@@ -606,7 +616,6 @@ impl Vehicle {
             self.tires.evaluate(&inputs, SlipMode::Combined)
         };
         for i in 0..4 {
-            let tire = &self.tires[i];
             let (xi, yi) = d.position_m[i];
             let WheelKinematics {
                 sin_d,
@@ -661,13 +670,7 @@ impl Vehicle {
 
             // Transient slip, with the low-speed raised relaxation speed.
             if relax {
-                // Lengths at no less than a quarter of the static load: a lifting wheel
-                // would otherwise relax faster than the step can follow.
-                let lengths = match lengths {
-                    Some(l) => l[i],
-                    None => tire.relaxation_lengths(fz[i].max(0.25 * d.static_load_n[i])),
-                };
-                used_lengths[i] = lengths;
+                let lengths = used_lengths[i];
                 let rate = s.tire_slip[i].derivative_with_speed(vsx, vcy, vcx.abs(), &lengths);
                 rates[14 + i] = rate.kappa;
                 rates[18 + i] = rate.tan_alpha;
