@@ -75,13 +75,17 @@ pub const DEFAULT_STEP_S: f64 = 1e-3;
 #[derive(Clone, Debug)]
 struct Derived {
     lf_m: f64,
-    lr_m: f64,
     /// Wheel positions relative to the CG in the body frame (x, y), m.
     position_m: [(f64, f64); 4],
     /// Half tracks, m: front, rear.
     half_track_m: [f64; 2],
     static_load_n: [f64; 4],
     sprung_mass_kg: f64,
+    /// The sprung mass's share on each axle, kg: front, rear.
+    sprung_mass_axle_kg: [f64; 2],
+    /// `m - c^2 / I` of the coupled planar-roll and planar-pitch equations (`c = m_s h`), kg:
+    /// roll, pitch.
+    reduced_mass_kg: [f64; 2],
     /// Sprung CG height above the roll axis, m.
     roll_arm_m: f64,
     /// Sprung CG height above the pitch centre, m.
@@ -517,10 +521,7 @@ impl Vehicle {
             sus.roll_stiffness_front_share,
             1.0 - sus.roll_stiffness_front_share,
         ];
-        let ms_axle = [
-            ms * d.lr_m / p.geometry.wheelbase_m,
-            ms * d.lf_m / p.geometry.wheelbase_m,
-        ];
+        let ms_axle = d.sprung_mass_axle_kg;
         let rc = [
             sus.roll_centre_height_front_m,
             sus.roll_centre_height_rear_m,
@@ -713,9 +714,9 @@ impl Vehicle {
         let c_pitch = ms * d.pitch_arm_m;
         let roll_rhs = c_roll * g * s.roll_rad.sin() - roll_moment;
         let pitch_rhs = c_pitch * g * s.pitch_rad.sin() - pitch_moment;
-        let ay_ref = (sum_fy_ext + c_roll * roll_rhs / i_roll) / (m - c_roll * c_roll / i_roll);
-        let ax_ref =
-            (sum_fx_ext - c_pitch * pitch_rhs / i_pitch) / (m - c_pitch * c_pitch / i_pitch);
+        let [roll_mass, pitch_mass] = d.reduced_mass_kg;
+        let ay_ref = (sum_fy_ext + c_roll * roll_rhs / i_roll) / roll_mass;
+        let ax_ref = (sum_fx_ext - c_pitch * pitch_rhs / i_pitch) / pitch_mass;
         let roll_acc = (roll_rhs + c_roll * ay_ref) / i_roll;
         let pitch_acc = (pitch_rhs - c_pitch * ax_ref) / i_pitch;
         // The accelerations of the whole vehicle's CG (what the standards and an
@@ -855,6 +856,11 @@ fn axpy(x: &[f64; STATE_LEN], k: &[f64; STATE_LEN], h: f64) -> [f64; STATE_LEN] 
     out
 }
 
+/// `m - c^2 / I`, kg (see [`Derived::reduced_mass_kg`]).
+fn reduced_mass(m: f64, c: f64, i: f64) -> f64 {
+    m - c * c / i
+}
+
 fn derive(p: &VehicleParams, front: &Tire, rear: &Tire) -> Derived {
     let g = &p.geometry;
     let lr = g.cg_to_rear_axle_m;
@@ -869,6 +875,8 @@ fn derive(p: &VehicleParams, front: &Tire, rear: &Tire) -> Derived {
     let s = &p.suspension;
     let roll_axis_height = s.roll_centre_height_front_m * lr / g.wheelbase_m
         + s.roll_centre_height_rear_m * lf / g.wheelbase_m;
+    let roll_arm = sprung_height - roll_axis_height;
+    let pitch_arm = sprung_height - s.pitch_centre_height_m;
     let driven = match p.powertrain.driven {
         DrivenAxles::Front => [true, true, false, false],
         DrivenAxles::Rear => [false, false, true, true],
@@ -877,7 +885,6 @@ fn derive(p: &VehicleParams, front: &Tire, rear: &Tire) -> Derived {
     let w = &p.wheels;
     Derived {
         lf_m: lf,
-        lr_m: lr,
         position_m: [
             (lf, 0.5 * g.track_front_m),
             (lf, -0.5 * g.track_front_m),
@@ -887,8 +894,13 @@ fn derive(p: &VehicleParams, front: &Tire, rear: &Tire) -> Derived {
         half_track_m: [0.5 * g.track_front_m, 0.5 * g.track_rear_m],
         static_load_n: [front_each, front_each, rear_each, rear_each],
         sprung_mass_kg: sprung,
-        roll_arm_m: sprung_height - roll_axis_height,
-        pitch_arm_m: sprung_height - s.pitch_centre_height_m,
+        sprung_mass_axle_kg: [sprung * lr / g.wheelbase_m, sprung * lf / g.wheelbase_m],
+        reduced_mass_kg: [
+            reduced_mass(m, sprung * roll_arm, p.mass.roll_inertia_kgm2),
+            reduced_mass(m, sprung * pitch_arm, p.mass.pitch_inertia_kgm2),
+        ],
+        roll_arm_m: roll_arm,
+        pitch_arm_m: pitch_arm,
         unsprung_height_m: unsprung_height,
         driven,
         brake_max_nm: [
