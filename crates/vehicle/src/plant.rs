@@ -283,7 +283,8 @@ impl Vehicle {
         // locked now: the stages then all see the static hold instead of a brake torque
         // that flips sign as the spin crosses zero (which would chatter).
         let mut outputs = VehicleOutputs::default();
-        let first = self.evaluate(&start, &cmd, road, None, Some(&mut outputs));
+        let yaw0 = YawAngle::new(start.yaw_rad);
+        let first = self.evaluate(&start, yaw0.sin_cos, &cmd, road, None, Some(&mut outputs));
         let lengths = first.lengths;
         let mut k1 = first.rates;
         let mut locked_any = false;
@@ -301,17 +302,21 @@ impl Vehicle {
         }
         if locked_any {
             k1 = self
-                .evaluate(&start, &cmd, road, Some(&lengths), None)
+                .evaluate(&start, yaw0.sin_cos, &cmd, road, Some(&lengths), None)
                 .rates;
         }
         let x0 = start.to_array();
         let t0 = start.time_s;
         let s2 = VehicleState::from_array(&axpy(&x0, &k1, 0.5 * dt_s), t0 + 0.5 * dt_s);
-        let k2 = self.evaluate(&s2, &cmd, road, Some(&lengths), None).rates;
+        let stage = |s: &VehicleState| {
+            self.evaluate(s, yaw0.near(s.yaw_rad), &cmd, road, Some(&lengths), None)
+                .rates
+        };
+        let k2 = stage(&s2);
         let s3 = VehicleState::from_array(&axpy(&x0, &k2, 0.5 * dt_s), t0 + 0.5 * dt_s);
-        let k3 = self.evaluate(&s3, &cmd, road, Some(&lengths), None).rates;
+        let k3 = stage(&s3);
         let s4 = VehicleState::from_array(&axpy(&x0, &k3, dt_s), t0 + dt_s);
-        let k4 = self.evaluate(&s4, &cmd, road, Some(&lengths), None).rates;
+        let k4 = stage(&s4);
         let mut x1 = x0;
         for j in 0..STATE_LEN {
             x1[j] += dt_s / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
@@ -328,6 +333,7 @@ impl Vehicle {
                     || broke_free && {
                         let e = self.evaluate(
                             &next.with_wheel_locked(i),
+                            next.yaw_rad.sin_cos(),
                             &cmd,
                             road,
                             Some(&lengths),
@@ -373,7 +379,14 @@ impl Vehicle {
     ) -> VehicleOutputs {
         let cmd = self.commands(input, road);
         let mut outputs = VehicleOutputs::default();
-        self.evaluate(state, &cmd, road, None, Some(&mut outputs));
+        self.evaluate(
+            state,
+            state.yaw_rad.sin_cos(),
+            &cmd,
+            road,
+            None,
+            Some(&mut outputs),
+        );
         outputs
     }
 
@@ -386,7 +399,8 @@ impl Vehicle {
         road: &Road,
     ) -> [f64; STATE_LEN] {
         let cmd = self.commands(input, road);
-        self.evaluate(state, &cmd, road, None, None).rates
+        self.evaluate(state, state.yaw_rad.sin_cos(), &cmd, road, None, None)
+            .rates
     }
 
     /// Kinetic energy of the vehicle (translation, yaw, roll, pitch, wheel spin, and the
@@ -464,7 +478,8 @@ impl Vehicle {
         let steer_rad = [left, right, 0.0, 0.0];
         Commands {
             steer_rad,
-            steer_sin_cos: steer_rad.map(f64::sin_cos),
+            // The rear wheels do not steer: sin 0 = 0, cos 0 = 1.
+            steer_sin_cos: [left.sin_cos(), right.sin_cos(), (0.0, 1.0), (0.0, 1.0)],
             grade_sin_cos: road.grade_rad.sin_cos(),
             mean_steer_rad: mean,
             drive_nm: drive,
@@ -472,13 +487,14 @@ impl Vehicle {
         }
     }
 
-    /// The equations of motion at one state; the signals there are written into `outputs`
-    /// when it is given. `lengths`: the tires' relaxation lengths to use; `None` computes them at this
+    /// The equations of motion at one state, with the sine and cosine of its yaw angle; the
+    /// signals there are written into `outputs` when it is given. `lengths`: the tires' relaxation lengths to use; `None` computes them at this
     /// state's loads (the RK4 stages of a step share the first stage's: the loads hardly
     /// change within a step, and the tire's relaxation-length formula is costly).
     fn evaluate(
         &self,
         s: &VehicleState,
+        (sin_yaw, cos_yaw): (f64, f64),
         cmd: &Commands,
         road: &Road,
         lengths: Option<&[RelaxationLengths; 4]>,
@@ -487,7 +503,6 @@ impl Vehicle {
         let p = &self.params;
         let d = &self.derived;
         let m = p.mass.mass_kg;
-        let (sin_yaw, cos_yaw) = s.yaw_rad.sin_cos();
 
         // Aerodynamics.
         let q = 0.5 * p.aero.air_density_kg_per_m3 * s.vx_mps * s.vx_mps;
@@ -798,6 +813,43 @@ impl Vehicle {
     }
 }
 
+/// A step's starting yaw angle with its sine and cosine, for the sines and cosines of the
+/// RK4 stages' yaw angles, which differ from it by a few mrad.
+#[derive(Clone, Copy, Debug)]
+struct YawAngle {
+    yaw_rad: f64,
+    sin_cos: (f64, f64),
+}
+
+impl YawAngle {
+    /// Largest difference from the start taken by [`YawAngle::near`]'s series, rad (the
+    /// series' next terms are below 3e-18 there); beyond it libm is called.
+    const SERIES_LIMIT_RAD: f64 = 0.01;
+
+    fn new(yaw_rad: f64) -> Self {
+        Self {
+            yaw_rad,
+            sin_cos: yaw_rad.sin_cos(),
+        }
+    }
+
+    /// Sine and cosine of `yaw_rad`, by the angle-addition formulas from the start's: with
+    /// `d = yaw - yaw0` (exact: the two are close), `sin(yaw0 + d) = s0 cos d + c0 sin d`,
+    /// `cos(yaw0 + d) = c0 cos d - s0 sin d`, `sin d` and `cos d` by their Taylor series.
+    /// Within a few ulp of libm's, for a third of its cost.
+    fn near(&self, yaw_rad: f64) -> (f64, f64) {
+        let d = yaw_rad - self.yaw_rad;
+        if !(d.abs() <= Self::SERIES_LIMIT_RAD) {
+            return yaw_rad.sin_cos();
+        }
+        let d2 = d * d;
+        let sin_d = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0)));
+        let cos_d = 1.0 - d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0)));
+        let (s0, c0) = self.sin_cos;
+        (s0 * cos_d + c0 * sin_d, c0 * cos_d - s0 * sin_d)
+    }
+}
+
 impl VehicleState {
     /// The same state with one wheel's spin set to zero.
     fn with_wheel_locked(&self, i: usize) -> Self {
@@ -918,5 +970,29 @@ fn derive(p: &VehicleParams, front: &Tire, rear: &Tire) -> Derived {
         ],
         rolling_resistance_fallback: [0.0; 4],
         low_speed_damping_ns_per_m: [(0.0, 0.0); 4],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::YawAngle;
+
+    /// The stages' yaw sines and cosines are libm's to a few ulp, for starting angles all
+    /// round the circle (and beyond) and differences up to the series' limit and past it.
+    #[test]
+    fn stage_yaw_sin_cos_match_libm() {
+        let mut worst = 0.0f64;
+        for k in -2000..=2000 {
+            let yaw0 = k as f64 * 0.0137;
+            let start = YawAngle::new(yaw0);
+            for j in -100..=100 {
+                let yaw = yaw0 + j as f64 * 1.3e-4;
+                let (s, c) = start.near(yaw);
+                let (sl, cl) = yaw.sin_cos();
+                worst = worst.max((s - sl).abs()).max((c - cl).abs());
+            }
+        }
+        println!("largest difference from libm: {worst:.2e}");
+        assert!(worst < 1e-15, "{worst:e}");
     }
 }
