@@ -839,7 +839,7 @@ impl YawAngle {
     /// Within a few ulp of libm's, for a third of its cost.
     fn near(&self, yaw_rad: f64) -> (f64, f64) {
         let d = yaw_rad - self.yaw_rad;
-        if !(d.abs() <= Self::SERIES_LIMIT_RAD) {
+        if d.is_nan() || d.abs() > Self::SERIES_LIMIT_RAD {
             return yaw_rad.sin_cos();
         }
         let d2 = d * d;
