@@ -249,7 +249,7 @@ impl PathFollower {
     /// Road-wheel angle the pure-pursuit law asks for at a state, rad.
     pub fn road_wheel_angle_rad(&self, state: &VehicleState) -> f64 {
         let rear = self.rear_axle(state);
-        self.pursue(state, self.path.project(rear.0, rear.1))
+        self.pursue(state, rear, self.path.project(rear.0, rear.1))
     }
 
     /// The centre of the rear axle, world (x, y), m.
@@ -261,9 +261,9 @@ impl PathFollower {
         )
     }
 
-    /// The pure-pursuit road-wheel angle from the rear axle's projection on the path, rad.
-    fn pursue(&self, state: &VehicleState, here: crate::path::Projection) -> f64 {
-        let rear = self.rear_axle(state);
+    /// The pure-pursuit road-wheel angle from the rear axle (`rear`, world m) and its
+    /// projection on the path, rad.
+    fn pursue(&self, state: &VehicleState, rear: (f64, f64), here: crate::path::Projection) -> f64 {
         let lookahead = (self.preview_time_s * state.vx_mps.abs()).max(self.min_lookahead_m);
         let target = self.path.point_at(here.station_m + lookahead);
         let (dx, dy) = (target.0 - rear.0, target.1 - rear.1);
@@ -285,7 +285,7 @@ impl Driver for PathFollower {
         let rear = self.rear_axle(state);
         let here = self.path.project_near(rear.0, rear.1, self.hint);
         self.hint = here.segment;
-        let steering = (self.pursue(state, here) * self.car.steering_ratio).clamp(
+        let steering = (self.pursue(state, rear, here) * self.car.steering_ratio).clamp(
             -self.car.max_steering_wheel_rad,
             self.car.max_steering_wheel_rad,
         );

@@ -8,12 +8,42 @@ pub const LOCAL_SEARCH_SLACK: usize = 3;
 /// Beyond this distance from the path, m, [`Path::project_near`] searches the whole path.
 pub const LOCAL_SEARCH_RADIUS_M: f64 = 5.0;
 
-/// A path through world (x, y) points, m, in driving order.
+/// A path through world (x, y) points, m, in driving order. Serialized as its points.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(from = "PathPoints", into = "PathPoints")]
 pub struct Path {
     points: Vec<(f64, f64)>,
     /// Arc length at each point, m.
     station_m: Vec<f64>,
+    /// Per segment: its direction vector (m) and the inverse of its squared length (1/m^2),
+    /// so a projection onto it costs no division.
+    segments: Vec<Segment>,
+}
+
+/// A segment's direction `(dx, dy)` and `1 / (dx^2 + dy^2)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Segment {
+    dx: f64,
+    dy: f64,
+    inv_len2: f64,
+}
+
+/// What a [`Path`] is stored as.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct PathPoints {
+    points: Vec<(f64, f64)>,
+}
+
+impl From<PathPoints> for Path {
+    fn from(p: PathPoints) -> Self {
+        Path::new(p.points)
+    }
+}
+
+impl From<Path> for PathPoints {
+    fn from(p: Path) -> Self {
+        PathPoints { points: p.points }
+    }
 }
 
 /// Where a point lies relative to a path.
@@ -38,7 +68,22 @@ impl Path {
             s += (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1);
             station_m.push(s);
         }
-        Self { points, station_m }
+        let segments = points
+            .windows(2)
+            .map(|w| {
+                let (dx, dy) = (w[1].0 - w[0].0, w[1].1 - w[0].1);
+                Segment {
+                    dx,
+                    dy,
+                    inv_len2: 1.0 / (dx * dx + dy * dy),
+                }
+            })
+            .collect();
+        Self {
+            points,
+            station_m,
+            segments,
+        }
     }
 
     /// A path sampling `y = f(x)` from `x0` to `x1` every `step_m`.
@@ -122,12 +167,11 @@ impl Path {
 
     /// Squared distance from (x, y) to segment i, and where along it (0..1) the nearest
     /// point is.
+    #[inline]
     fn segment_distance2(&self, i: usize, x: f64, y: f64) -> (f64, f64) {
         let (ax, ay) = self.points[i];
-        let (bx, by) = self.points[i + 1];
-        let (dx, dy) = (bx - ax, by - ay);
-        let len2 = dx * dx + dy * dy;
-        let t = (((x - ax) * dx + (y - ay) * dy) / len2).clamp(0.0, 1.0);
+        let Segment { dx, dy, inv_len2 } = self.segments[i];
+        let t = (((x - ax) * dx + (y - ay) * dy) * inv_len2).clamp(0.0, 1.0);
         let (px, py) = (ax + t * dx, ay + t * dy);
         ((x - px).powi(2) + (y - py).powi(2), t)
     }
