@@ -38,7 +38,7 @@ use std::f64::consts::PI;
 
 use yawlab_sim::{
     run, Controller, Course, Driver, Ending, Longitudinal, Maneuver, Metric, Path, PathFollower,
-    Report, RunSettings, Start, Trace,
+    Report, RunSettings, SampleContext, Start, Trace,
 };
 use yawlab_vehicle::bicycle::SingleTrack;
 use yawlab_vehicle::{Road, Vehicle, VehicleOutputs};
@@ -365,7 +365,7 @@ impl Maneuver for ConstantRadius {
         }
     }
 
-    fn check_end(&self, outputs: &VehicleOutputs) -> Option<Ending> {
+    fn check_end(&self, outputs: &VehicleOutputs, _: &SampleContext) -> Option<Ending> {
         let (cx, cy) = self.centre();
         let distance = (outputs.x_m - cx).hypot(outputs.y_m - cy);
         ((distance - self.radius_m).abs() > self.max_deviation_m).then_some(Ending::LeftCourse)

@@ -85,7 +85,7 @@
 use yawlab_sim::signal::{interpolate, peak_abs};
 use yawlab_sim::{
     Cone, Controller, Course, Driver, Ending, Longitudinal, Maneuver, Metric, Path, PathFollower,
-    PathHint, Report, RunSettings, Start, Trace,
+    PathHint, Report, RunSettings, SampleContext, Start, Trace,
 };
 use yawlab_vehicle::{Road, Vehicle, VehicleOutputs};
 
@@ -763,13 +763,15 @@ impl Maneuver for LaneChange {
         }
     }
 
-    fn check_end(&self, outputs: &VehicleOutputs) -> Option<Ending> {
-        // Searched from the last call's segment; a stale hint (another run) only costs one
-        // whole-path search (see `Path::project_near`).
-        let off = self
-            .check_hint
-            .project(&self.layout.path, outputs.x_m, outputs.y_m)
-            .lateral_m;
+    fn check_end(&self, outputs: &VehicleOutputs, sample: &SampleContext) -> Option<Ending> {
+        // The runner's distance from the course's path (this layout's); without it, searched
+        // from the last call's segment (a stale hint, from another run, only costs one
+        // whole-path search: see `Path::project_near`).
+        let off = sample.path_lateral_m.unwrap_or_else(|| {
+            self.check_hint
+                .project(&self.layout.path, outputs.x_m, outputs.y_m)
+                .lateral_m
+        });
         if off.abs() > self.spec.leave_course_m {
             return Some(Ending::LeftCourse);
         }

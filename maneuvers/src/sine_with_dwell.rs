@@ -59,7 +59,7 @@ use std::f64::consts::PI;
 use yawlab_sim::signal::{first_crossing, interpolate, peak_abs};
 use yawlab_sim::{
     run, Controller, Driver, Ending, Longitudinal, Maneuver, Metric, OpenLoop, Report, RunSettings,
-    Start, Trace,
+    SampleContext, Start, Trace,
 };
 use yawlab_vehicle::bicycle::SingleTrack;
 use yawlab_vehicle::{Road, Vehicle, VehicleOutputs, GRAVITY_MPS2};
@@ -307,7 +307,7 @@ impl Maneuver for SlowlyIncreasingSteer {
         ))
     }
 
-    fn check_end(&self, outputs: &VehicleOutputs) -> Option<Ending> {
+    fn check_end(&self, outputs: &VehicleOutputs, _: &SampleContext) -> Option<Ending> {
         (outputs.ay_mps2.abs() >= self.end_ay_mps2).then_some(Ending::Finished)
     }
 

@@ -93,7 +93,8 @@
 
 use yawlab_sim::signal::{argmax_abs, interpolate};
 use yawlab_sim::{
-    Course, Driver, Ending, Longitudinal, Maneuver, Metric, OpenLoop, Report, Start, Trace,
+    Course, Driver, Ending, Longitudinal, Maneuver, Metric, OpenLoop, Report, SampleContext, Start,
+    Trace,
 };
 use yawlab_tire::TireModel;
 use yawlab_vehicle::{Friction, Road, Vehicle, VehicleOutputs, GRAVITY_MPS2};
@@ -391,7 +392,7 @@ impl Maneuver for SplitMuBraking {
         }
     }
 
-    fn check_end(&self, outputs: &VehicleOutputs) -> Option<Ending> {
+    fn check_end(&self, outputs: &VehicleOutputs, _: &SampleContext) -> Option<Ending> {
         if (outputs.y_m - self.start().y_m).abs() > self.leave_course_m {
             return Some(Ending::LeftCourse);
         }

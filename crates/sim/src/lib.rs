@@ -26,7 +26,7 @@ pub use controller::{
     ActuatorCommand, Controller, ControllerTelemetry, DriverRequest, Passive, Sensors,
 };
 pub use driver::{Driver, Longitudinal, OpenLoop, PathFollower, SpeedController};
-pub use maneuver::{Cone, Course, Ending, Maneuver, Metric, Report, Start};
+pub use maneuver::{Cone, Course, Ending, Maneuver, Metric, Report, SampleContext, Start};
 pub use path::{Path, PathHint, Projection, LOCAL_SEARCH_RADIUS_M, LOCAL_SEARCH_SLACK};
 pub use runner::{run, ControllerTiming, RunResult, RunSettings};
 pub use sensors::{SensorModel, SensorSpec};

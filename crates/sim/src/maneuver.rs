@@ -133,6 +133,15 @@ pub enum Ending {
     Finished,
 }
 
+/// What the runner knows of a plant step's state besides the vehicle's signals, for
+/// [`Maneuver::check_end`] (computed once, shared with the trace).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SampleContext {
+    /// Signed distance of the CG from the course's path ([`Course::path`]), m (positive: left
+    /// of it); `None` when the course has no path.
+    pub path_lateral_m: Option<f64>,
+}
+
 /// A standard maneuver.
 pub trait Maneuver {
     /// Name, as chosen on the command line.
@@ -151,8 +160,9 @@ pub trait Maneuver {
     fn course(&self) -> Course {
         Course::default()
     }
-    /// Ends the run early when this returns an ending (called every recorded sample).
-    fn check_end(&self, _outputs: &VehicleOutputs) -> Option<Ending> {
+    /// Ends the run early when this returns an ending (called at every plant step, with the
+    /// signals at the step's state and what the runner found of it).
+    fn check_end(&self, _outputs: &VehicleOutputs, _sample: &SampleContext) -> Option<Ending> {
         None
     }
     /// The maneuver's metrics and verdict on a run's trace.

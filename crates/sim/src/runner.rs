@@ -7,7 +7,7 @@ use yawlab_vehicle::bicycle::SingleTrack;
 use yawlab_vehicle::{Road, Vehicle, VehicleInput, DEFAULT_STEP_S};
 
 use crate::controller::{ActuatorCommand, Controller, ControllerTelemetry};
-use crate::maneuver::{Ending, Maneuver, Metric, Report};
+use crate::maneuver::{Ending, Maneuver, Metric, Report, SampleContext};
 use crate::sensors::{SensorModel, Truth};
 use crate::trace::{SampleExtras, Trace};
 
@@ -155,6 +155,14 @@ pub fn run(
         } else {
             vehicle.outputs(&state, &input, &road)
         };
+        // The distance from the course's path, for the trace and the end check.
+        let sample = SampleContext {
+            path_lateral_m: course.path.as_ref().map(|p| {
+                let q = p.project_near(here.x_m, here.y_m, path_hint);
+                path_hint = q.segment;
+                q.lateral_m
+            }),
+        };
         if k % settings.record_every.max(1) as u64 == 0 {
             let mu = road.mu_at(here.x_m, here.y_m);
             let extras = SampleExtras {
@@ -167,11 +175,7 @@ pub fn run(
                 } else {
                     0.0
                 },
-                lateral_error_m: course.path.as_ref().map_or(0.0, |p| {
-                    let q = p.project_near(here.x_m, here.y_m, path_hint);
-                    path_hint = q.segment;
-                    q.lateral_m
-                }),
+                lateral_error_m: sample.path_lateral_m.unwrap_or(0.0),
                 telemetry,
             };
             trace.push(&outputs, &input, &command, &extras);
@@ -181,7 +185,7 @@ pub fn run(
             state = here;
             break;
         }
-        if let Some(e) = maneuver.check_end(&outputs) {
+        if let Some(e) = maneuver.check_end(&outputs, &sample) {
             ending = e;
             state = here;
             break;
