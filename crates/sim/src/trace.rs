@@ -60,6 +60,10 @@ pub const WHEEL_CHANNELS: [&str; 11] = [
     "brake_delta_{w}_nm",
 ];
 
+/// Channels of a trace: the vehicle's, the controller's, and each wheel's.
+pub const CHANNELS: usize =
+    VEHICLE_CHANNELS.len() + CONTROLLER_CHANNELS.len() + 4 * WHEEL_CHANNELS.len();
+
 /// All channel names, in column order.
 pub fn channel_names() -> Vec<String> {
     let mut names: Vec<String> = VEHICLE_CHANNELS
@@ -87,11 +91,31 @@ pub struct SampleExtras {
 }
 
 /// A run's channels as columns of equal length.
-#[derive(Clone, Debug, PartialEq)]
+///
+/// The columns share one block of memory, column k at `k * capacity` (so a sample is stored
+/// with one length and one capacity check, not one per channel); it grows by doubling.
+#[derive(Clone, Debug)]
 pub struct Trace {
     names: Vec<String>,
-    columns: Vec<Vec<f64>>,
+    /// Column k in `data[k * capacity..k * capacity + len]`.
+    data: Vec<f64>,
+    /// Samples each column has room for.
+    capacity: usize,
+    /// Samples recorded.
+    len: usize,
 }
+
+impl PartialEq for Trace {
+    /// The same channels with the same samples (whatever room either has).
+    fn eq(&self, other: &Self) -> bool {
+        self.names == other.names
+            && self.len == other.len
+            && (0..self.names.len()).all(|k| self.column_at(k) == other.column_at(k))
+    }
+}
+
+/// Samples a trace that grows makes room for at least.
+const MIN_GROWTH: usize = 1024;
 
 impl Default for Trace {
     fn default() -> Self {
@@ -109,10 +133,29 @@ impl Trace {
     /// length pushes without reallocating).
     pub fn with_capacity(samples: usize) -> Self {
         let names = channel_names();
-        let columns = (0..names.len())
-            .map(|_| Vec::with_capacity(samples))
-            .collect();
-        Self { names, columns }
+        Self {
+            data: vec![0.0; names.len() * samples],
+            names,
+            capacity: samples,
+            len: 0,
+        }
+    }
+
+    /// Column k.
+    fn column_at(&self, k: usize) -> &[f64] {
+        let start = k * self.capacity;
+        &self.data[start..start + self.len]
+    }
+
+    /// Room for at least one more sample: twice as much (and at least [`MIN_GROWTH`]).
+    fn grow(&mut self) {
+        let capacity = (2 * self.capacity).max(MIN_GROWTH);
+        let mut data = vec![0.0; self.names.len() * capacity];
+        for k in 0..self.names.len() {
+            data[k * capacity..k * capacity + self.len].copy_from_slice(self.column_at(k));
+        }
+        self.data = data;
+        self.capacity = capacity;
     }
 
     /// Channel names.
@@ -122,7 +165,7 @@ impl Trace {
 
     /// Number of samples.
     pub fn len(&self) -> usize {
-        self.columns[0].len()
+        self.len
     }
 
     /// True when there is no sample.
@@ -135,7 +178,7 @@ impl Trace {
         self.names
             .iter()
             .position(|n| n == name)
-            .map(|i| self.columns[i].as_slice())
+            .map(|i| self.column_at(i))
     }
 
     /// A channel by name; panics with the name if it does not exist (for the standard
@@ -147,7 +190,7 @@ impl Trace {
 
     /// Sample times, s.
     pub fn time(&self) -> &[f64] {
-        &self.columns[0]
+        self.column_at(0)
     }
 
     /// Append one sample.
@@ -190,14 +233,9 @@ impl Trace {
             t.solver_iterations,
             t.solver_time_s,
         ];
-        let mut k = 0;
-        for v in vehicle.into_iter().chain(controller) {
-            self.columns[k].push(v);
-            k += 1;
-        }
         let w = &o.wheels;
-        for i in 0..4 {
-            for v in [
+        let wheel = |i: usize| {
+            [
                 w.fz_n[i],
                 w.fx_n[i],
                 w.fy_n[i],
@@ -209,11 +247,23 @@ impl Trace {
                 w.mu[i],
                 command.drive_torque_delta_nm[i],
                 command.brake_torque_delta_nm[i],
-            ] {
-                self.columns[k].push(v);
-                k += 1;
-            }
+            ]
+        };
+        let mut row = [0.0; CHANNELS];
+        let (head, wheels) = row.split_at_mut(VEHICLE_CHANNELS.len() + CONTROLLER_CHANNELS.len());
+        head[..VEHICLE_CHANNELS.len()].copy_from_slice(&vehicle);
+        head[VEHICLE_CHANNELS.len()..].copy_from_slice(&controller);
+        for (i, values) in wheels.chunks_exact_mut(WHEEL_CHANNELS.len()).enumerate() {
+            values.copy_from_slice(&wheel(i));
         }
+        if self.len == self.capacity {
+            self.grow();
+        }
+        let at = self.len;
+        for (column, v) in self.data.chunks_exact_mut(self.capacity).zip(row) {
+            column[at] = v;
+        }
+        self.len += 1;
     }
 
     /// What the controller did over the trace, from its channels: peak yaw moments asked
@@ -273,10 +323,49 @@ impl Trace {
         let mut row: Vec<String> = Vec::with_capacity(self.names.len());
         for j in 0..self.len() {
             row.clear();
-            row.extend(self.columns.iter().map(|c| c[j].to_string()));
+            row.extend((0..self.names.len()).map(|k| self.column_at(k)[j].to_string()));
             w.write_record(&row)?;
         }
         w.flush()?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A trace that grows (from no room, past several doublings) holds what one sized for
+    /// the run holds, channel by channel.
+    #[test]
+    fn a_growing_trace_keeps_every_sample() {
+        let n = 3 * MIN_GROWTH + 17;
+        let mut grown = Trace::new();
+        let mut sized = Trace::with_capacity(n);
+        for k in 0..n {
+            let mut o = VehicleOutputs {
+                time_s: k as f64 * 1e-3,
+                x_m: 0.5 * k as f64,
+                ..VehicleOutputs::default()
+            };
+            o.wheels.fz_n = [k as f64, 1.0, 2.0, -(k as f64)];
+            let command = ActuatorCommand {
+                brake_torque_delta_nm: [0.0, 0.0, 0.0, 3.0 * k as f64],
+                ..ActuatorCommand::default()
+            };
+            let extras = SampleExtras {
+                lateral_error_m: -(k as f64),
+                ..SampleExtras::default()
+            };
+            grown.push(&o, &VehicleInput::default(), &command, &extras);
+            sized.push(&o, &VehicleInput::default(), &command, &extras);
+        }
+        assert_eq!(grown, sized);
+        assert_eq!(grown.len(), n);
+        assert_eq!(grown.channel("x_m")[n - 1], 0.5 * (n - 1) as f64);
+        assert_eq!(grown.channel("fz_rr_n")[7], -7.0);
+        assert_eq!(grown.channel("brake_delta_rr_nm")[9], 27.0);
+        assert_eq!(grown.channel("lateral_error_m")[n - 1], -((n - 1) as f64));
+        assert_eq!(grown.time().len(), n);
     }
 }
