@@ -4,6 +4,7 @@
 //! as lanes) in the same cornering, against a baseline measured in the same run: one
 //! combined-slip evaluation of the sedan tire. A step is four RK4 stages of four tires, so
 //! it costs at least 16 tire evaluations; the ratio step / tire says what the rest costs.
+//! And 64 seed cars stepped by `Vehicle::step_batch` against one at a time.
 //!
 //! Run: `cargo bench -p yawlab-vehicle --bench plant_step` (add
 //! `-- --warm-up-time 1 --measurement-time 3` for a quick run).
@@ -99,6 +100,33 @@ fn bench(c: &mut Criterion) {
             let mut s = black_box(seed_cornering);
             seed.step(&mut s, black_box(&seed_input), &road, DEFAULT_STEP_S);
             black_box(s)
+        })
+    });
+    // 64 seed cars, each in its own state near the steady cornering: `step_batch` against
+    // stepping them one at a time (the throughput per core a vector environment gets).
+    let cars: Vec<VehicleState> = (0..64)
+        .map(|k| {
+            let mut s = seed_cornering;
+            s.yaw_rate_radps *= 1.0 + 0.002 * k as f64;
+            s.vy_mps += 0.001 * k as f64;
+            s
+        })
+        .collect();
+    let car_inputs = vec![seed_input; cars.len()];
+    group.bench_function("64 seed cars, one step each, one at a time", |b| {
+        b.iter(|| {
+            let mut states = black_box(cars.clone());
+            for (s, u) in states.iter_mut().zip(&car_inputs) {
+                seed.step(s, u, &road, DEFAULT_STEP_S);
+            }
+            black_box(states)
+        })
+    });
+    group.bench_function("64 seed cars, one step each, step_batch", |b| {
+        b.iter(|| {
+            let mut states = black_box(cars.clone());
+            seed.step_batch(&mut states, &car_inputs, &road, DEFAULT_STEP_S);
+            black_box(states)
         })
     });
     group.finish();
