@@ -109,24 +109,24 @@ impl FourTires {
 
     /// [`FourTires::evaluate`] for slip angles given by their tangents (the states of
     /// transient slip, [`crate::transient::TransientSlip::tan_alpha`]): the slip angles
-    /// `atan(tan_alpha[w])` are written into the inputs' `alpha_rad`, then the forces are
-    /// evaluated. Four PAC89 tires take the atan as lanes, and the tangent as it is.
+    /// `atan(tan_alpha[w])` are written into the inputs' `alpha_rad`, then the forces into
+    /// `forces` (written in place: the plant's inner loop copies nothing). Four PAC89 tires
+    /// take the atan as lanes, and the tangent as it is.
     #[inline]
     pub fn evaluate_at_slip_tangents(
         &self,
         inputs: &mut [TireInput; 4],
         tan_alpha: &[f64; 4],
         mode: SlipMode,
-    ) -> [TireForces; 4] {
+        forces: &mut [TireForces; 4],
+    ) {
         if let Some(four) = &self.pac89 {
-            let mut forces = [TireForces::ZERO; 4];
-            four.evaluate(inputs, Some(tan_alpha), mode, &mut forces);
-            return forces;
+            return four.evaluate(inputs, Some(tan_alpha), mode, forces);
         }
         for (input, t) in inputs.iter_mut().zip(tan_alpha) {
             input.alpha_rad = t.atan();
         }
-        self.evaluate_others(inputs, mode)
+        *forces = self.evaluate_others(inputs, mode);
     }
 
     /// The four tires' relaxation lengths at their loads `fz_n` (N), as

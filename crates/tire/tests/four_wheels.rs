@@ -4,7 +4,7 @@
 //! (locked, spinning, sliding sideways), camber (zero in one lane), friction (none, ice, dry),
 //! low speed, both sides mounted, both slip modes.
 
-use yawlab_tire::{FourTires, Side, SlipMode, Tire, TireInput, TireModel};
+use yawlab_tire::{FourTires, Side, SlipMode, Tire, TireForces, TireInput, TireModel};
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/tir");
 
@@ -115,7 +115,8 @@ fn slip_tangents_give_the_forces_at_their_angles() {
                 vx_mps: 20.0,
                 mu: 0.9,
             });
-            let forces = set.evaluate_at_slip_tangents(&mut inputs, &tan, SlipMode::Combined);
+            let mut forces = [TireForces::ZERO; 4];
+            set.evaluate_at_slip_tangents(&mut inputs, &tan, SlipMode::Combined, &mut forces);
             for w in 0..4 {
                 let alpha = tan[w].atan();
                 let d = ((inputs[w].alpha_rad - alpha) / alpha.abs().max(1e-300)).abs();

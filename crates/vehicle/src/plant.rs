@@ -52,7 +52,7 @@
 use yawlab_tire::slip::low_speed_factor;
 use yawlab_tire::slip::rolling_direction;
 use yawlab_tire::transient::TransientSlip;
-use yawlab_tire::{FourTires, RelaxationLengths, SlipMode, Tire, TireInput, TireModel};
+use yawlab_tire::{FourTires, RelaxationLengths, SlipMode, Tire, TireForces, TireInput, TireModel};
 
 use crate::corner::{FL, FR, RL, RR};
 use crate::input::VehicleInput;
@@ -144,13 +144,25 @@ struct WheelKinematics {
 }
 
 /// What one evaluation of the equations produces (besides the signals, written only when
-/// asked for).
+/// asked for); written in place by [`Vehicle::evaluate`].
+#[derive(Clone, Copy)]
 struct Evaluation {
     /// Relaxation lengths used for the tires, m.
     lengths: [RelaxationLengths; 4],
     rates: [f64; STATE_LEN],
     /// Torque on each wheel other than the brake, N*m (for the static brake hold).
     wheel_torque_nm: [f64; 4],
+}
+
+impl Evaluation {
+    const ZERO: Self = Self {
+        lengths: [RelaxationLengths {
+            longitudinal_m: 0.0,
+            lateral_m: 0.0,
+        }; 4],
+        rates: [0.0; STATE_LEN],
+        wheel_torque_nm: [0.0; 4],
+    };
 }
 
 impl Vehicle {
@@ -284,16 +296,24 @@ impl Vehicle {
         // that flips sign as the spin crosses zero (which would chatter).
         let mut outputs = VehicleOutputs::default();
         let yaw0 = YawAngle::new(start.yaw_rad);
-        let first = self.evaluate(&start, yaw0.sin_cos, &cmd, road, None, Some(&mut outputs));
+        let mut first = Evaluation::ZERO;
+        self.evaluate(
+            &start,
+            yaw0.sin_cos,
+            &cmd,
+            road,
+            None,
+            Some(&mut outputs),
+            &mut first,
+        );
         let lengths = first.lengths;
-        let mut k1 = first.rates;
         let mut locked_any = false;
         for i in 0..4 {
             let w0 = start.wheel_speed_radps[i];
             let t_brake = start.brake_torque_nm[i];
             if t_brake > 0.0
                 && w0 != 0.0
-                && w0 * (w0 + k1[10 + i] * dt_s) <= 0.0
+                && w0 * (w0 + first.rates[10 + i] * dt_s) <= 0.0
                 && first.wheel_torque_nm[i].abs() <= t_brake
             {
                 start.wheel_speed_radps[i] = 0.0;
@@ -301,22 +321,33 @@ impl Vehicle {
             }
         }
         if locked_any {
-            k1 = self
-                .evaluate(&start, yaw0.sin_cos, &cmd, road, Some(&lengths), None)
-                .rates;
+            let sin_cos = yaw0.sin_cos;
+            self.evaluate(
+                &start,
+                sin_cos,
+                &cmd,
+                road,
+                Some(&lengths),
+                None,
+                &mut first,
+            );
         }
+        let k1 = &first.rates;
         let x0 = start.to_array();
         let t0 = start.time_s;
-        let s2 = VehicleState::from_array(&axpy(&x0, &k1, 0.5 * dt_s), t0 + 0.5 * dt_s);
-        let stage = |s: &VehicleState| {
-            self.evaluate(s, yaw0.near(s.yaw_rad), &cmd, road, Some(&lengths), None)
-                .rates
+        let stage = |s: &VehicleState, e: &mut Evaluation| {
+            self.evaluate(s, yaw0.near(s.yaw_rad), &cmd, road, Some(&lengths), None, e)
         };
-        let k2 = stage(&s2);
-        let s3 = VehicleState::from_array(&axpy(&x0, &k2, 0.5 * dt_s), t0 + 0.5 * dt_s);
-        let k3 = stage(&s3);
-        let s4 = VehicleState::from_array(&axpy(&x0, &k3, dt_s), t0 + dt_s);
-        let k4 = stage(&s4);
+        let (mut e2, mut e3, mut e4) = (Evaluation::ZERO, Evaluation::ZERO, Evaluation::ZERO);
+        let s2 = VehicleState::from_array(&axpy(&x0, k1, 0.5 * dt_s), t0 + 0.5 * dt_s);
+        stage(&s2, &mut e2);
+        let k2 = &e2.rates;
+        let s3 = VehicleState::from_array(&axpy(&x0, k2, 0.5 * dt_s), t0 + 0.5 * dt_s);
+        stage(&s3, &mut e3);
+        let k3 = &e3.rates;
+        let s4 = VehicleState::from_array(&axpy(&x0, k3, dt_s), t0 + dt_s);
+        stage(&s4, &mut e4);
+        let k4 = &e4.rates;
         let mut x1 = x0;
         for j in 0..STATE_LEN {
             x1[j] += dt_s / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
@@ -331,13 +362,15 @@ impl Vehicle {
             if start.brake_torque_nm[i] > 0.0
                 && (reversed
                     || broke_free && {
-                        let e = self.evaluate(
+                        let mut e = Evaluation::ZERO;
+                        self.evaluate(
                             &next.with_wheel_locked(i),
                             next.yaw_rad.sin_cos(),
                             &cmd,
                             road,
                             Some(&lengths),
                             None,
+                            &mut e,
                         );
                         e.wheel_torque_nm[i].abs() <= next.brake_torque_nm[i]
                     })
@@ -386,6 +419,7 @@ impl Vehicle {
             road,
             None,
             Some(&mut outputs),
+            &mut Evaluation::ZERO.clone(),
         );
         outputs
     }
@@ -399,8 +433,10 @@ impl Vehicle {
         road: &Road,
     ) -> [f64; STATE_LEN] {
         let cmd = self.commands(input, road);
-        self.evaluate(state, state.yaw_rad.sin_cos(), &cmd, road, None, None)
-            .rates
+        let mut e = Evaluation::ZERO;
+        let sin_cos = state.yaw_rad.sin_cos();
+        self.evaluate(state, sin_cos, &cmd, road, None, None, &mut e);
+        e.rates
     }
 
     /// Kinetic energy of the vehicle (translation, yaw, roll, pitch, wheel spin, and the
@@ -487,10 +523,13 @@ impl Vehicle {
         }
     }
 
-    /// The equations of motion at one state, with the sine and cosine of its yaw angle; the
-    /// signals there are written into `outputs` when it is given. `lengths`: the tires' relaxation lengths to use; `None` computes them at this
+    /// The equations of motion at one state, with the sine and cosine of its yaw angle,
+    /// written into `evaluation`; the signals there are written into `outputs` when it is
+    /// given. `lengths`: the tires' relaxation lengths to use; `None` computes them at this
     /// state's loads (the RK4 stages of a step share the first stage's: the loads hardly
     /// change within a step, and the tire's relaxation-length formula is costly).
+    // The inner evaluation's inputs and outputs are distinct, and it writes in place.
+    #[allow(clippy::too_many_arguments)]
     fn evaluate(
         &self,
         s: &VehicleState,
@@ -499,7 +538,8 @@ impl Vehicle {
         road: &Road,
         lengths: Option<&[RelaxationLengths; 4]>,
         mut outputs: Option<&mut VehicleOutputs>,
-    ) -> Evaluation {
+        evaluation: &mut Evaluation,
+    ) {
         let p = &self.params;
         let d = &self.derived;
         let m = p.mass.mass_kg;
@@ -559,15 +599,17 @@ impl Vehicle {
         }
 
         // Tires.
-        let mut rates = [0.0; STATE_LEN];
+        let Evaluation {
+            lengths: used_lengths,
+            rates,
+            wheel_torque_nm: wheel_torque,
+        } = evaluation;
+        *rates = [0.0; STATE_LEN];
         let mut sum_fx = 0.0;
         let mut sum_fy = 0.0;
         let mut sum_mz = 0.0;
-        let mut wheel_torque = [0.0; 4];
-        let mut used_lengths = [RelaxationLengths {
-            longitudinal_m: 0.0,
-            lateral_m: 0.0,
-        }; 4];
+        *wheel_torque = [0.0; 4];
+        *used_lengths = Evaluation::ZERO.lengths;
         let relax = p.tires.slip_dynamics == SlipDynamicsParam::Relaxation;
         // The wheels' kinematics and tire inputs, then the four tires at once.
         let mut kin = [WheelKinematics::default(); 4];
@@ -617,20 +659,25 @@ impl Vehicle {
         if relax {
             // Lengths at no less than a quarter of the static load: a lifting wheel would
             // otherwise relax faster than the step can follow.
-            used_lengths = match lengths {
+            *used_lengths = match lengths {
                 Some(l) => *l,
                 None => self.tires.relaxation_lengths(&std::array::from_fn(|i| {
                     fz[i].max(0.25 * d.static_load_n[i])
                 })),
             };
         }
-        let all_forces = if relax {
+        let mut all_forces = [TireForces::ZERO; 4];
+        if relax {
             let tan_alpha = std::array::from_fn(|i| s.tire_slip[i].tan_alpha);
-            self.tires
-                .evaluate_at_slip_tangents(&mut inputs, &tan_alpha, SlipMode::Combined)
+            self.tires.evaluate_at_slip_tangents(
+                &mut inputs,
+                &tan_alpha,
+                SlipMode::Combined,
+                &mut all_forces,
+            );
         } else {
-            self.tires.evaluate(&inputs, SlipMode::Combined)
-        };
+            all_forces = self.tires.evaluate(&inputs, SlipMode::Combined);
+        }
         for i in 0..4 {
             let (xi, yi) = d.position_m[i];
             let WheelKinematics {
@@ -772,11 +819,6 @@ impl Vehicle {
                 drag_n: drag,
                 wheels: out.wheels,
             };
-        }
-        Evaluation {
-            rates,
-            wheel_torque_nm: wheel_torque,
-            lengths: used_lengths,
         }
     }
 
