@@ -487,7 +487,8 @@ impl MagicFormula {
         inputs: &[TireInput; 4],
         mode: SlipMode,
     ) -> [TireForces; 4] {
-        const N: usize = 4 * PURE_CURVES;
+        // Whole vectors of the lane functions; lanes past 4 * PURE_CURVES stay flat zero curves.
+        const N: usize = PADDED;
         let mut measured = *inputs;
         let mut prepared = [const { Prepared::Done(TireForces::ZERO) }; 4];
         // Lane w * PURE_CURVES + j: curve j of wheel w (unused lanes: flat zero curves).
@@ -506,8 +507,7 @@ impl MagicFormula {
                 }
             }
         }
-        // Pad the lanes to whole vectors of the lane functions.
-        let y = crate::elementary::magic_sine(&pad(d), &pad(c), &pad(b), &pad(e), &pad(x));
+        let y = crate::elementary::magic_sine(&d, &c, &b, &e, &x);
         let angles = Self::angles_four(&prepared);
         let mut out = [TireForces::ZERO; 4];
         for w in 0..4 {
@@ -692,13 +692,6 @@ const PURE_CURVES: usize = 5;
 /// vectors.
 const PADDED: usize =
     (4 * PURE_CURVES).div_ceil(crate::elementary::LANES) * crate::elementary::LANES;
-
-/// `lanes` followed by zeros, to [`PADDED`] lanes.
-fn pad(lanes: [f64; 4 * PURE_CURVES]) -> [f64; PADDED] {
-    let mut out = [0.0; PADDED];
-    out[..lanes.len()].copy_from_slice(&lanes);
-    out
-}
 
 /// An evaluation before its pure-slip curves are evaluated.
 // Lives on the stack for one evaluation; boxing the large variant would allocate in the
