@@ -8,13 +8,15 @@
 //!   own metrics ([`Report`]).
 //! - [`SensorModel`]: what the controller measures: production sensors (noise, bias,
 //!   quantisation, seeded) or ideal ones (with the true sideslip).
-//! - [`run`]: steps plant, driver and controller deterministically, records a [`Trace`] of
-//!   every channel and stops early on a spin or when the maneuver says the car left the
-//!   course.
+//! - [`Episode`]: the closed loop in progress, advanced one control period at a time with a
+//!   command from outside (an environment's agent); records a [`Trace`] of every channel and
+//!   stops early on a spin or when the maneuver says the car left the course.
+//! - [`run`]: a whole run with a [`Controller`], a loop over an [`Episode`]; deterministic.
 #![warn(missing_docs)]
 
 mod controller;
 mod driver;
+mod episode;
 mod maneuver;
 mod path;
 mod runner;
@@ -26,6 +28,7 @@ pub use controller::{
     ActuatorCommand, Controller, ControllerTelemetry, DriverRequest, Passive, Sensors,
 };
 pub use driver::{Driver, Longitudinal, OpenLoop, PathFollower, SpeedController};
+pub use episode::{Episode, Observation};
 pub use maneuver::{Cone, Course, Ending, Maneuver, Metric, Report, SampleContext, Start};
 pub use path::{Path, PathHint, Projection, LOCAL_SEARCH_RADIUS_M, LOCAL_SEARCH_SLACK};
 pub use runner::{run, ControllerTiming, RunResult, RunSettings};
