@@ -40,7 +40,7 @@ pub enum Longitudinal {
 }
 
 /// A driver: turns the vehicle's state into a request for steering, drive and brakes.
-pub trait Driver {
+pub trait Driver: Send {
     /// Back to the initial state.
     fn reset(&mut self);
     /// The request at one instant (called every plant step).
@@ -302,7 +302,7 @@ impl Driver for PathFollower {
 /// An open-loop steering-wheel profile (time since the start -> angle, rad) with a pedal
 /// behaviour.
 pub struct OpenLoop {
-    steering: Box<dyn Fn(f64) -> f64>,
+    steering: Box<dyn Fn(f64) -> f64 + Send>,
     pedals: Pedals,
 }
 
@@ -310,7 +310,7 @@ impl OpenLoop {
     /// Steer by `steering(t)` (steering-wheel angle, rad, at time t, s) in `vehicle`.
     pub fn new(
         vehicle: &Vehicle,
-        steering: impl Fn(f64) -> f64 + 'static,
+        steering: impl Fn(f64) -> f64 + Send + 'static,
         longitudinal: Longitudinal,
     ) -> Self {
         Self {

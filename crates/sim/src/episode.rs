@@ -10,6 +10,9 @@
 //! maneuver's duration. Deterministic: the same vehicle, maneuver, settings and commands give
 //! bit-identical traces.
 
+use std::borrow::Borrow;
+use std::sync::Arc;
+
 use yawlab_vehicle::bicycle::SingleTrack;
 use yawlab_vehicle::{Road, Vehicle, VehicleInput, VehicleOutputs, VehicleState};
 
@@ -29,11 +32,44 @@ pub struct Observation {
     pub request: DriverRequest,
 }
 
-/// A run in progress (see the module doc).
-pub struct Episode<'a> {
-    vehicle: &'a Vehicle,
-    maneuver: &'a dyn Maneuver,
-    settings: &'a RunSettings,
+/// What an [`Episode`] runs: a maneuver borrowed (`&dyn Maneuver`, as [`crate::run`] has
+/// it, or `&` a concrete one) or owned (`Box<dyn Maneuver>`, `Arc<dyn Maneuver>`, as an
+/// environment keeps it).
+pub trait ManeuverRef {
+    /// The maneuver.
+    fn maneuver(&self) -> &dyn Maneuver;
+}
+
+impl<'m> ManeuverRef for &'m (dyn Maneuver + 'm) {
+    fn maneuver(&self) -> &dyn Maneuver {
+        *self
+    }
+}
+
+impl<T: Maneuver> ManeuverRef for &T {
+    fn maneuver(&self) -> &dyn Maneuver {
+        *self
+    }
+}
+
+impl ManeuverRef for Box<dyn Maneuver> {
+    fn maneuver(&self) -> &dyn Maneuver {
+        self.as_ref()
+    }
+}
+
+impl ManeuverRef for Arc<dyn Maneuver> {
+    fn maneuver(&self) -> &dyn Maneuver {
+        self.as_ref()
+    }
+}
+
+/// A run in progress (see the module doc), of the vehicle `V` (`&Vehicle`, `Vehicle` or
+/// `Arc<Vehicle>`) on the maneuver `M` ([`ManeuverRef`]).
+pub struct Episode<V: Borrow<Vehicle>, M: ManeuverRef> {
+    vehicle: V,
+    maneuver: M,
+    settings: RunSettings,
     road: Road,
     course: Course,
     single_track: SingleTrack,
@@ -59,37 +95,40 @@ pub struct Episode<'a> {
     ending: Option<Ending>,
 }
 
-impl<'a> Episode<'a> {
+impl<V: Borrow<Vehicle>, M: ManeuverRef> Episode<V, M> {
     /// Start `maneuver` with `vehicle`, a controller running at `control_rate_hz` (Hz; its
     /// commands come through [`Episode::step`]), and `settings`. The episode stands at its
     /// first control instant: [`Episode::observation`] is what the controller sees there.
-    pub fn new(
-        vehicle: &'a Vehicle,
-        maneuver: &'a dyn Maneuver,
-        control_rate_hz: f64,
-        settings: &'a RunSettings,
-    ) -> Self {
-        let road = settings.road.clone().unwrap_or_else(|| maneuver.road());
-        let duration = settings.duration_s.unwrap_or_else(|| maneuver.duration_s());
+    pub fn new(vehicle: V, maneuver: M, control_rate_hz: f64, settings: RunSettings) -> Self {
+        let (course, road, duration, start, driver, single_track) = {
+            let (v, m) = (vehicle.borrow(), maneuver.maneuver());
+            (
+                m.course(),
+                settings.road.clone().unwrap_or_else(|| m.road()),
+                settings.duration_s.unwrap_or_else(|| m.duration_s()),
+                m.start(),
+                m.driver(v),
+                SingleTrack::from_vehicle(v),
+            )
+        };
         let dt = settings.dt_s;
-        let start = maneuver.start();
-        let mut driver = maneuver.driver(vehicle);
+        let mut driver = driver;
         driver.reset();
         let control_every = ((1.0 / (control_rate_hz * dt)).round() as u64).max(1);
         let steps = (duration / dt).round() as u64;
-        let state = vehicle.initial_state(start.speed_mps, start.x_m, start.y_m, start.yaw_rad);
-        let input = VehicleInput::default();
-        let outputs = vehicle.outputs(&state, &input, &road);
+        let v = vehicle.borrow();
+        let state = v.initial_state(start.speed_mps, start.x_m, start.y_m, start.yaw_rad);
+        let outputs = v.outputs(&state, &VehicleInput::default(), &road);
         let trace =
             Trace::with_capacity((steps / settings.record_every.max(1) as u64) as usize + 1);
         let mut episode = Self {
+            sensors: settings.sensors.start(),
             vehicle,
             maneuver,
             settings,
-            course: maneuver.course(),
-            single_track: SingleTrack::from_vehicle(vehicle),
+            course,
+            single_track,
             driver,
-            sensors: settings.sensors.start(),
             control_every,
             steps,
             k: 0,
@@ -166,7 +205,9 @@ impl<'a> Episode<'a> {
     /// ([`Ending::Completed`] while it runs on).
     pub fn report(&self) -> Report {
         let ending = self.ending.unwrap_or(Ending::Completed);
-        self.maneuver.evaluate(self.vehicle, &self.trace, ending)
+        self.maneuver
+            .maneuver()
+            .evaluate(self.vehicle.borrow(), &self.trace, ending)
     }
 
     /// The trace, how the run ended ([`Ending::Completed`] while it runs on), and the
@@ -221,7 +262,7 @@ impl<'a> Episode<'a> {
         // The signals at this sample's state, and (but after the last sample) the step to
         // the next one, in one call: the step's first stage evaluates this state anyway.
         let here = self.state;
-        let (vehicle, road) = (self.vehicle, &self.road);
+        let (vehicle, road) = (self.vehicle.borrow(), &self.road);
         self.outputs = if self.k < self.steps {
             vehicle.step_with_outputs(&mut self.state, &input, road, self.settings.dt_s)
         } else {
@@ -261,7 +302,7 @@ impl<'a> Episode<'a> {
             self.state = here;
             return;
         }
-        if let Some(e) = self.maneuver.check_end(&self.outputs, &sample) {
+        if let Some(e) = self.maneuver.maneuver().check_end(&self.outputs, &sample) {
             self.ending = Some(e);
             self.state = here;
             return;

@@ -28,7 +28,7 @@ pub use controller::{
     ActuatorCommand, Controller, ControllerTelemetry, DriverRequest, Passive, Sensors,
 };
 pub use driver::{Driver, Longitudinal, OpenLoop, PathFollower, SpeedController};
-pub use episode::{Episode, Observation};
+pub use episode::{Episode, ManeuverRef, Observation};
 pub use maneuver::{Cone, Course, Ending, Maneuver, Metric, Report, SampleContext, Start};
 pub use path::{Path, PathHint, Projection, LOCAL_SEARCH_RADIUS_M, LOCAL_SEARCH_SLACK};
 pub use runner::{run, ControllerTiming, RunResult, RunSettings};

@@ -143,7 +143,7 @@ pub struct SampleContext {
 }
 
 /// A standard maneuver.
-pub trait Maneuver {
+pub trait Maneuver: Send + Sync {
     /// Name, as chosen on the command line.
     fn name(&self) -> &str;
     /// One line on what it is (standard and variant).

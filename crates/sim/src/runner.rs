@@ -96,7 +96,7 @@ pub fn run(
     let mut timing = ControllerTiming::default();
     let mut controller_time = Duration::ZERO;
     let wall = Instant::now();
-    let mut episode = Episode::new(vehicle, maneuver, controller.rate_hz(), settings);
+    let mut episode = Episode::new(vehicle, maneuver, controller.rate_hz(), settings.clone());
     while !episode.done() {
         let Observation { reading, request } = episode.observation();
         let t0 = Instant::now();

@@ -8,7 +8,7 @@ use common::Weave;
 
 use yawlab_sim::{
     run, ActuatorCommand, Controller, ControllerTelemetry, DriverRequest, Ending, Episode,
-    Observation, RunSettings, Sensors,
+    Maneuver, Observation, RunSettings, Sensors,
 };
 use yawlab_vehicle::load_vehicle;
 
@@ -67,7 +67,7 @@ fn an_episode_stepped_from_outside_is_the_runners_loop() {
     let settings = RunSettings::default();
     let by_run = run(&vehicle, &m, &mut YawDamper::default(), &settings);
 
-    let mut episode = Episode::new(&vehicle, &m, 100.0, &settings);
+    let mut episode = Episode::new(&vehicle, &m, 100.0, settings.clone());
     let mut calls = 0;
     while !episode.done() {
         let Observation { reading, .. } = episode.observation();
@@ -103,7 +103,12 @@ fn each_step_is_one_control_period_until_the_end() {
         mu: 1.0,
     };
     let settings = RunSettings::default();
-    let mut episode = Episode::new(&vehicle, &m, 50.0, &settings);
+    let mut episode = Episode::new(
+        vehicle.clone(),
+        Box::new(m) as Box<dyn Maneuver>,
+        50.0,
+        settings,
+    );
     let first = episode.observation();
     assert_eq!(first.reading.time_s, 0.0);
     assert_eq!(episode.trace().len(), 0);
@@ -131,4 +136,32 @@ fn each_step_is_one_control_period_until_the_end() {
     let before = episode.trace().clone();
     episode.step(ActuatorCommand::default(), ControllerTelemetry::default());
     assert_eq!(episode.trace(), &before);
+}
+
+/// An episode that owns its vehicle and maneuver moves to another thread (as a vector
+/// environment's episodes do, stepped in parallel) and runs there as it runs here.
+#[test]
+fn an_owned_episode_runs_on_another_thread() {
+    let vehicle = load_vehicle("seed_car").unwrap();
+    let owned = |amplitude_rad| {
+        let m: Box<dyn Maneuver> = Box::new(Weave {
+            amplitude_rad,
+            mu: 1.0,
+        });
+        Episode::new(vehicle.clone(), m, 100.0, RunSettings::default())
+    };
+    let run_out = |mut e: Episode<_, Box<dyn Maneuver>>| {
+        while !e.done() {
+            e.step(ActuatorCommand::default(), ControllerTelemetry::default());
+        }
+        e.finish().0
+    };
+    let there = std::thread::spawn({
+        let e = owned(1.5);
+        move || run_out(e)
+    })
+    .join()
+    .unwrap();
+    assert_eq!(there, run_out(owned(1.5)));
+    assert_ne!(there, run_out(owned(1.0)));
 }
