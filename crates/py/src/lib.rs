@@ -1,0 +1,17 @@
+//! `yawlab._core`, the native half of the `yawlab` Python package (python/): tires and vehicles
+//! from Rust, with numpy arrays in and out. Errors become Python exceptions
+//! ([`errors`]); a Rust panic becomes a `pyo3_runtime.PanicException`, never an abort.
+
+mod errors;
+mod tire;
+
+use pyo3::prelude::*;
+
+/// The native module.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    errors::register(m)?;
+    m.add_class::<tire::Tire>()?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,16 @@
+"""yawlab: tire models, a four-wheel vehicle and standard maneuvers, stepping in Rust.
+
+- :class:`Tire`: a ``.tir`` property file's model (PAC89, PAC2002, MF 5.2 / 6.1 / 6.2),
+  evaluated over numpy arrays with broadcasting.
+- :class:`YawlabError` and its subclasses :class:`TireFileError`,
+  :class:`VehicleFileError`: what goes wrong with yawlab's inputs.
+
+Units are SI, axes ISO 8855 / ISO-W (x forward, y left, z up), angles in radians.
+"""
+
+from __future__ import annotations
+
+from ._core import TireFileError, VehicleFileError, YawlabError, __version__
+from .tire import Tire
+
+__all__ = ["Tire", "TireFileError", "VehicleFileError", "YawlabError", "__version__"]
