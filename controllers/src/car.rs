@@ -61,11 +61,7 @@ impl Car {
     pub fn of(vehicle: &Vehicle) -> Self {
         let p = vehicle.params();
         let independent = p.powertrain.kind == PowertrainKind::IndependentMotors;
-        let driven = match p.powertrain.driven {
-            yawlab_vehicle::DrivenAxles::Front => [true, true, false, false],
-            yawlab_vehicle::DrivenAxles::Rear => [false, false, true, true],
-            yawlab_vehicle::DrivenAxles::All => [true; 4],
-        };
+        let driven = p.powertrain.driven.wheels();
         let actuators = std::array::from_fn(|i| WheelActuators {
             motor_max_nm: (independent && driven[i]).then_some(p.powertrain.max_wheel_torque_nm),
             brake_max_nm: if i < 2 {

@@ -2,6 +2,8 @@
 
 - :class:`Tire`: a ``.tir`` property file's model (PAC89, PAC2002, MF 5.2 / 6.1 / 6.2),
   evaluated over numpy arrays with broadcasting.
+- ``gymnasium.make("yawlab/YawControl-v0")`` (:class:`yawlab.envs.YawControlEnv`): keep a
+  car a driver steers through a maneuver on its yaw-rate reference with per-wheel torques.
 - :class:`YawlabError` and its subclasses :class:`TireFileError`,
   :class:`VehicleFileError`: what goes wrong with yawlab's inputs.
 
@@ -10,7 +12,11 @@ Units are SI, axes ISO 8855 / ISO-W (x forward, y left, z up), angles in radians
 
 from __future__ import annotations
 
+import gymnasium
+
 from ._core import TireFileError, VehicleFileError, YawlabError, __version__
 from .tire import Tire
 
 __all__ = ["Tire", "TireFileError", "VehicleFileError", "YawlabError", "__version__"]
+
+gymnasium.register(id="yawlab/YawControl-v0", entry_point="yawlab.envs:YawControlEnv")

@@ -1,6 +1,6 @@
 """Type stubs of the native module (crates/py)."""
 
-from typing import Dict
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -31,3 +31,33 @@ class Tire:
         mu: npt.NDArray[np.float64],
         combined: bool,
     ) -> Dict[str, npt.NDArray[np.float64]]: ...
+
+OBSERVATION: List[str]
+
+class Episode:
+    def __init__(
+        self,
+        maneuver: str,
+        vehicle: str = "seed_car",
+        *,
+        speed_kmh: Optional[float] = None,
+        mu: Optional[float] = None,
+        split_mu: Optional[Tuple[float, float]] = None,
+        mirrored: bool = False,
+        duration_s: Optional[float] = None,
+        sensors: str = "production",
+        seed: int = 0,
+        control_rate_hz: float = 100.0,
+    ) -> None: ...
+    def observation(self) -> npt.NDArray[np.float64]: ...
+    def truth(self) -> Dict[str, float]: ...
+    def step(self, action: npt.NDArray[np.float64]) -> None: ...
+    @property
+    def done(self) -> bool: ...
+    @property
+    def ending(self) -> Optional[str]: ...
+    @property
+    def time_s(self) -> float: ...
+    @property
+    def ideal_sensors(self) -> bool: ...
+    def report(self) -> List[Dict[str, Any]]: ...

@@ -1,7 +1,8 @@
-//! `yawlab._core`, the native half of the `yawlab` Python package (python/): tires and vehicles
-//! from Rust, with numpy arrays in and out. Errors become Python exceptions
+//! `yawlab._core`, the native half of the `yawlab` Python package (python/): tires and the
+//! closed loop (an episode of a catalogue maneuver) from Rust, with numpy arrays in and out. Errors become Python exceptions
 //! ([`errors`]); a Rust panic becomes a `pyo3_runtime.PanicException`, never an abort.
 
+mod episode;
 mod errors;
 mod tire;
 
@@ -12,6 +13,8 @@ use pyo3::prelude::*;
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     m.add_class::<tire::Tire>()?;
+    m.add_class::<episode::Episode>()?;
+    m.add("OBSERVATION", episode::OBSERVATION.to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -160,6 +160,17 @@ pub enum DrivenAxles {
     All,
 }
 
+impl DrivenAxles {
+    /// Whether each wheel is driven (FL, FR, RL, RR).
+    pub fn wheels(self) -> [bool; 4] {
+        match self {
+            DrivenAxles::Front => [true, true, false, false],
+            DrivenAxles::Rear => [false, false, true, true],
+            DrivenAxles::All => [true; 4],
+        }
+    }
+}
+
 /// The drive torque source.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -57,7 +57,7 @@ use yawlab_tire::{FourTires, RelaxationLengths, SlipMode, Tire, TireForces, Tire
 use crate::corner::{FL, FR, RL, RR};
 use crate::input::VehicleInput;
 use crate::output::{VehicleOutputs, WheelOutputs};
-use crate::params::{DrivenAxles, PowertrainKind, SlipDynamicsParam, VehicleParams};
+use crate::params::{PowertrainKind, SlipDynamicsParam, VehicleParams};
 use crate::road::Road;
 use crate::state::{VehicleState, STATE_LEN};
 use crate::VehicleError;
@@ -971,11 +971,7 @@ fn derive(p: &VehicleParams, front: &Tire, rear: &Tire) -> Derived {
         + s.roll_centre_height_rear_m * lf / g.wheelbase_m;
     let roll_arm = sprung_height - roll_axis_height;
     let pitch_arm = sprung_height - s.pitch_centre_height_m;
-    let driven = match p.powertrain.driven {
-        DrivenAxles::Front => [true, true, false, false],
-        DrivenAxles::Rear => [false, false, true, true],
-        DrivenAxles::All => [true; 4],
-    };
+    let driven = p.powertrain.driven.wheels();
     let w = &p.wheels;
     Derived {
         lf_m: lf,

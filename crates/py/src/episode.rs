@@ -1,0 +1,267 @@
+//! `yawlab._core.Episode`: a catalogue maneuver run by the closed loop, stepped one control
+//! period at a time from Python ([`yawlab_sim::Episode`]), the agent's action as per-wheel
+//! torque changes.
+
+use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use yawlab_maneuvers::ManeuverOptions;
+use yawlab_sim::{
+    ActuatorCommand, ControllerTelemetry, Ending, Maneuver, RunSettings, SensorModel,
+};
+use yawlab_vehicle::bicycle::SingleTrack;
+use yawlab_vehicle::Vehicle;
+
+use crate::errors::VehicleFileError;
+
+/// Entries of [`Episode::observation`], in order.
+pub const OBSERVATION: [&str; 11] = [
+    "speed_mps",
+    "yaw_rate_radps",
+    "yaw_rate_reference_radps",
+    "ax_mps2",
+    "ay_mps2",
+    "steering_wheel_angle_rad",
+    "wheel_speed_fl_radps",
+    "wheel_speed_fr_radps",
+    "wheel_speed_rl_radps",
+    "wheel_speed_rr_radps",
+    "sideslip_rad",
+];
+
+/// A maneuver in progress with a vehicle, stepped by an agent.
+///
+/// The action is four numbers in [-1, 1], one per wheel (FL, FR, RL, RR): a negative value
+/// brakes that wheel with that share of its brake's largest torque; a positive one drives it
+/// with that share of its motor's largest torque (nothing on a wheel without a motor). They
+/// are added to the driver's torques, as a stability controller's are.
+#[pyclass(unsendable, module = "yawlab._core")]
+pub struct Episode {
+    inner: yawlab_sim::Episode<Vehicle, Box<dyn Maneuver>>,
+    single_track: SingleTrack,
+    steering_ratio: f64,
+    /// Largest brake and drive torque changes per wheel, N*m.
+    brake_max_nm: [f64; 4],
+    drive_max_nm: [f64; 4],
+    /// The road friction the yaw-rate reference is limited by.
+    mu: f64,
+    ideal: bool,
+}
+
+fn ending_name(e: Ending) -> &'static str {
+    match e {
+        Ending::Completed => "completed",
+        Ending::Spun => "spun",
+        Ending::LeftCourse => "left_course",
+        Ending::Finished => "finished",
+    }
+}
+
+#[pymethods]
+impl Episode {
+    /// Start `maneuver` (a catalogue name, e.g. "lane_change", "sine_with_dwell") with the
+    /// vehicle preset or TOML file `vehicle`, entry speed `speed_kmh` (the standard's when
+    /// None), road friction `mu` or `split_mu` (left, right), the mirror image, a duration
+    /// (s), `sensors` "production" (noisy, seeded by `seed`) or "ideal" (true signals and the
+    /// true sideslip), and the agent's rate `control_rate_hz`.
+    #[new]
+    #[pyo3(signature = (maneuver, vehicle = "seed_car", *, speed_kmh = None, mu = None,
+        split_mu = None, mirrored = false, duration_s = None, sensors = "production", seed = 0,
+        control_rate_hz = 100.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        maneuver: &str,
+        vehicle: &str,
+        speed_kmh: Option<f64>,
+        mu: Option<f64>,
+        split_mu: Option<(f64, f64)>,
+        mirrored: bool,
+        duration_s: Option<f64>,
+        sensors: &str,
+        seed: u64,
+        control_rate_hz: f64,
+    ) -> PyResult<Self> {
+        let positive = |name: &str, v: Option<f64>| match v {
+            Some(x) if !(x.is_finite() && x > 0.0) => Err(PyValueError::new_err(format!(
+                "{name} must be a finite number > 0, not {x}"
+            ))),
+            _ => Ok(()),
+        };
+        positive("speed_kmh", speed_kmh)?;
+        positive("mu", mu)?;
+        positive("duration_s", duration_s)?;
+        positive("control_rate_hz", Some(control_rate_hz))?;
+        if let Some((l, r)) = split_mu {
+            positive("split_mu[0]", Some(l))?;
+            positive("split_mu[1]", Some(r))?;
+        }
+        let (sensor_model, ideal) = match sensors {
+            "production" => (SensorModel::production(seed), false),
+            "ideal" => (SensorModel::Ideal, true),
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "sensors must be 'production' or 'ideal', not {other:?}"
+                )))
+            }
+        };
+        let car = yawlab_vehicle::load_vehicle(vehicle)
+            .map_err(|e| VehicleFileError::new_err(e.to_string()))?;
+        let p = car.params();
+        let options = ManeuverOptions {
+            speed_kmh,
+            mu,
+            split_mu,
+            mirrored,
+            duration_s,
+            body_width_m: Some(p.geometry.body_width_m),
+        };
+        let Some(m) = yawlab_maneuvers::build(maneuver, &options) else {
+            return Err(PyValueError::new_err(format!(
+                "unknown maneuver {maneuver:?}; the maneuvers are {}",
+                yawlab_maneuvers::names().join(", ")
+            )));
+        };
+        let driven = p.powertrain.driven.wheels();
+        let t = p.powertrain.max_wheel_torque_nm;
+        let (bf, br) = (p.brakes.max_torque_front_nm, p.brakes.max_torque_rear_nm);
+        let settings = RunSettings {
+            sensors: sensor_model,
+            ..RunSettings::default()
+        };
+        let road_mu = match split_mu {
+            Some((l, r)) => l.min(r),
+            None => mu.unwrap_or(1.0),
+        };
+        Ok(Self {
+            single_track: SingleTrack::from_vehicle(&car),
+            steering_ratio: p.steering.ratio,
+            brake_max_nm: [bf, bf, br, br],
+            drive_max_nm: driven.map(|d| if d { t } else { 0.0 }),
+            mu: road_mu,
+            ideal,
+            inner: yawlab_sim::Episode::new(car, m, control_rate_hz, settings),
+        })
+    }
+
+    /// What the sensors report at this control instant, float64, in the order of
+    /// `OBSERVATION`: speed (m/s), yaw rate (rad/s), the single-track model's yaw-rate
+    /// reference for the driver's steering at this speed, limited by the road's friction
+    /// (rad/s), a_x, a_y (m/s^2), steering-wheel angle (rad), the four wheel speeds (rad/s),
+    /// and the true sideslip (rad) with ideal sensors (0 with production ones).
+    fn observation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let r = self.inner.observation().reading;
+        let road_wheel = r.steering_wheel_angle_rad / self.steering_ratio;
+        let reference = if r.speed_mps > 1.0 {
+            self.single_track
+                .yaw_rate_reference_radps(r.speed_mps, road_wheel, self.mu)
+        } else {
+            0.0
+        };
+        let w = r.wheel_speed_radps;
+        let values = vec![
+            r.speed_mps,
+            r.yaw_rate_radps,
+            reference,
+            r.ax_mps2,
+            r.ay_mps2,
+            r.steering_wheel_angle_rad,
+            w[0],
+            w[1],
+            w[2],
+            w[3],
+            r.true_sideslip_rad.unwrap_or(0.0),
+        ];
+        PyArray1::from_vec(py, values)
+    }
+
+    /// The plant's true state now: a dict of time_s, speed_mps, yaw_rate_radps,
+    /// sideslip_rad, x_m, y_m, yaw_rad (for rewards; an agent should not observe it).
+    fn truth<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let (s, _) = self.inner.state();
+        let d = PyDict::new(py);
+        d.set_item("time_s", s.time_s)?;
+        d.set_item("speed_mps", s.speed_mps())?;
+        d.set_item("yaw_rate_radps", s.yaw_rate_radps)?;
+        d.set_item("sideslip_rad", s.sideslip_rad())?;
+        d.set_item("x_m", s.x_m)?;
+        d.set_item("y_m", s.y_m)?;
+        d.set_item("yaw_rad", s.yaw_rad)?;
+        Ok(d)
+    }
+
+    /// Apply the action (four finite numbers in [-1, 1], see the class doc) for one control
+    /// period. Raises ValueError for a wrong length or a value that is not finite or is
+    /// outside [-1, 1].
+    fn step(&mut self, action: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+        let a = action
+            .as_slice()
+            .map_err(|e| PyValueError::new_err(format!("the action must be contiguous: {e}")))?;
+        if a.len() != 4 {
+            return Err(PyValueError::new_err(format!(
+                "the action has {} values, not 4 (one per wheel: FL, FR, RL, RR)",
+                a.len()
+            )));
+        }
+        if let Some(i) = a.iter().position(|v| !(v.is_finite() && v.abs() <= 1.0)) {
+            return Err(PyValueError::new_err(format!(
+                "action[{i}] is {}: each value must be finite and within [-1, 1]",
+                a[i]
+            )));
+        }
+        let mut command = ActuatorCommand::default();
+        for (i, &ai) in a.iter().enumerate() {
+            if ai < 0.0 {
+                command.brake_torque_delta_nm[i] = -ai * self.brake_max_nm[i];
+            } else {
+                command.drive_torque_delta_nm[i] = ai * self.drive_max_nm[i];
+            }
+        }
+        self.inner.step(command, ControllerTelemetry::default());
+        Ok(())
+    }
+
+    /// True once the run has ended.
+    #[getter]
+    fn done(&self) -> bool {
+        self.inner.done()
+    }
+
+    /// How the run ended: "completed" (its duration), "finished" (the maneuver ended it),
+    /// "spun", "left_course"; None while it runs.
+    #[getter]
+    fn ending(&self) -> Option<&'static str> {
+        self.inner.ending().map(ending_name)
+    }
+
+    /// Simulated time, s.
+    #[getter]
+    fn time_s(&self) -> f64 {
+        self.inner.simulated_s()
+    }
+
+    /// Whether the sensors are ideal (the observation carries the true sideslip).
+    #[getter]
+    fn ideal_sensors(&self) -> bool {
+        self.ideal
+    }
+
+    /// The maneuver's metrics on the run so far: a list of dicts with name, value, unit,
+    /// criterion (or None) and passed (or None).
+    fn report<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.inner
+            .report()
+            .metrics
+            .into_iter()
+            .map(|m| {
+                let d = PyDict::new(py);
+                d.set_item("name", m.name)?;
+                d.set_item("value", m.value)?;
+                d.set_item("unit", m.unit)?;
+                d.set_item("criterion", m.criterion)?;
+                d.set_item("passed", m.pass)?;
+                Ok(d)
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,90 @@
+"""yawlab/YawControl-v0 against Gymnasium's checker, seeding, options and bad actions."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import yawlab  # noqa: F401  (registers the environments)
+
+
+def test_gymnasium_env_checker_passes():
+    # Warnings are errors in these tests (pyproject's filterwarnings).
+    check_env(gym.make("yawlab/YawControl-v0").unwrapped)
+    check_env(gym.make("yawlab/YawControl-v0", vehicle="sedan", sensors="ideal").unwrapped)
+
+
+def rollout(env: gym.Env, seed: int, steps: int, action) -> tuple:
+    obs, info = env.reset(seed=seed)
+    observations, rewards = [obs], []
+    for _ in range(steps):
+        obs, reward, terminated, truncated, _ = env.step(action(obs))
+        observations.append(obs)
+        rewards.append(reward)
+        if terminated or truncated:
+            break
+    return np.array(observations), np.array(rewards), info
+
+
+def yaw_damper(obs: np.ndarray) -> np.ndarray:
+    """Brake the rear wheel on the side that turns the car back towards its reference."""
+    error = float(obs[1] - obs[2])
+    a = np.zeros(4, np.float32)
+    a[3 if error > 0 else 2] = -min(1.0, 3.0 * abs(error))
+    return a
+
+
+def test_same_seed_same_episode():
+    env = gym.make("yawlab/YawControl-v0")
+    a = rollout(env, 7, 150, yaw_damper)
+    b = rollout(env, 7, 150, yaw_damper)
+    np.testing.assert_array_equal(a[0], b[0])
+    np.testing.assert_array_equal(a[1], b[1])
+    assert a[2] == b[2]
+    c = rollout(env, 8, 150, yaw_damper)
+    assert c[2] != a[2] or not np.array_equal(c[0][:10], a[0][:10])
+
+
+def test_reset_options_fix_the_episode():
+    env = gym.make("yawlab/YawControl-v0")
+    _, info = env.reset(seed=3, options={"maneuver": "sine_with_dwell", "speed_kmh": 80.0, "mu": 0.9})
+    assert info == {"maneuver": "sine_with_dwell", "speed_kmh": 80.0, "mu": 0.9}
+    obs, *_ = env.step(np.zeros(4, np.float32))
+    assert obs[0] == pytest.approx(80.0 / 3.6, rel=0.02)
+    with pytest.raises(ValueError, match="unknown reset options"):
+        env.reset(options={"amplitude": 2.0})
+
+
+def test_an_episode_ends_with_the_maneuvers_metrics():
+    env = gym.make("yawlab/YawControl-v0")
+    env.reset(seed=0, options={"maneuver": "lane_change", "speed_kmh": 60.0, "mu": 1.0})
+    while True:
+        _, _, terminated, truncated, info = env.step(np.zeros(4, np.float32))
+        if terminated or truncated:
+            break
+    # At 60 km/h on a dry road the passive seed car gets through the ISO 3888-1 course.
+    assert truncated and not terminated and info["ending"] == "finished"
+    names = {m["name"]: m for m in info["metrics"]}
+    assert names["course completed"]["value"] == 1.0
+
+
+def test_effort_costs_reward():
+    env = gym.make("yawlab/YawControl-v0")
+    _, passive, _ = rollout(env, 11, 60, lambda obs: np.zeros(4, np.float32))
+    _, braking, _ = rollout(env, 11, 60, lambda obs: -np.ones(4, np.float32))
+    assert braking.sum() < passive.sum()
+
+
+def test_bad_actions_are_refused():
+    env = gym.make("yawlab/YawControl-v0").unwrapped
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="finite"):
+        env.step(np.array([0.0, np.nan, 0.0, 0.0], np.float32))
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros(3, np.float32))
+    with pytest.raises(yawlab.VehicleFileError):
+        gym.make("yawlab/YawControl-v0", vehicle="no_such_car")
+    with pytest.raises(ValueError, match="unknown maneuver"):
+        gym.make("yawlab/YawControl-v0", maneuvers=["no_such_maneuver"])

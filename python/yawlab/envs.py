@@ -1,0 +1,155 @@
+"""Gymnasium environments over yawlab's closed loop (``yawlab._core.Episode``).
+
+``yawlab/YawControl-v0`` (:class:`YawControlEnv`): the stability-control task. A driver runs
+a maneuver; the agent adds per-wheel torque changes at the control rate, as an ESC or a
+torque-vectoring controller does, and is rewarded for keeping the yaw rate on its reference
+and the sideslip inside its bound with little effort.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Dict, Optional, Sequence, Tuple
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from . import _core
+
+#: Gravity, m/s^2 (the sideslip bound's g).
+GRAVITY_MPS2 = 9.80665
+
+# Finite bounds of the observation (float32), in the order of ``_core.OBSERVATION``:
+# speed, yaw rate, yaw-rate reference, a_x, a_y, steering-wheel angle, four wheel speeds,
+# sideslip. Observations are clipped to them (sensor noise can reach past a physical bound).
+_OBS_LOW = np.array([0, -5, -5, -30, -30, -20, -50, -50, -50, -50, -math.pi], np.float32)
+_OBS_HIGH = np.array([100, 5, 5, 30, 30, 20, 500, 500, 500, 500, math.pi], np.float32)
+
+
+class YawControlEnv(gym.Env):
+    """Keep a car that a driver steers through a maneuver on its yaw-rate reference.
+
+    Each episode runs one maneuver from ``maneuvers`` (drawn uniformly; default the ISO 3888-1
+    lane change and the FMVSS 126 sine with dwell's single run) at a speed drawn from
+    ``speed_kmh`` (low, high) on a road whose friction is drawn from ``mu`` (low, high), with
+    ``vehicle`` (a preset name or a TOML file). ``reset(options=...)`` fixes any of
+    ``maneuver``, ``speed_kmh``, ``mu`` for that episode.
+
+    Observation (float32, 11): speed (m/s), yaw rate (rad/s), the single-track yaw-rate
+    reference (rad/s), a_x, a_y (m/s^2), steering-wheel angle (rad), the four wheel speeds
+    (rad/s), and the true sideslip (rad) with ``sensors="ideal"`` (0 with production sensors,
+    which are noisy, biased and quantised, seeded from the episode's seed).
+
+    Action (float32, 4, in [-1, 1]): per wheel FL, FR, RL, RR, a negative value brakes that
+    wheel with that share of its brake's largest torque, a positive one drives it with that
+    share of its motor's (nothing without a motor).
+
+    Reward per control step of length dt (s), with the true yaw rate r, reference r_ref,
+    sideslip beta, its bound beta_max = atan(0.02 mu g) (Rajamani, sec. 8) and action a::
+
+        reward = -dt * ((r - r_ref)^2 / 0.1^2
+                        + max(0, |beta| - beta_max)^2 / 0.01^2
+                        + 0.1 * sum(a^2))
+
+    Terminated when the car spins or leaves the course; truncated at the maneuver's end. At
+    the end of an episode ``info["metrics"]`` holds the maneuver's metrics and
+    ``info["ending"]`` how it ended.
+    """
+
+    metadata: Dict[str, Any] = {"render_modes": []}
+
+    def __init__(
+        self,
+        vehicle: str = "seed_car",
+        maneuvers: Sequence[str] = ("lane_change", "sine_with_dwell"),
+        speed_kmh: Tuple[float, float] = (60.0, 100.0),
+        mu: Tuple[float, float] = (0.5, 1.0),
+        sensors: str = "production",
+        control_rate_hz: float = 100.0,
+    ) -> None:
+        if not maneuvers:
+            raise ValueError("maneuvers must name at least one maneuver")
+        for name, (lo, hi) in (("speed_kmh", speed_kmh), ("mu", mu)):
+            if not (0 < lo <= hi and math.isfinite(hi)):
+                raise ValueError(f"{name} must be (low, high) with 0 < low <= high, not {(lo, hi)}")
+        self.vehicle = vehicle
+        self.maneuvers = tuple(maneuvers)
+        self.speed_kmh = (float(speed_kmh[0]), float(speed_kmh[1]))
+        self.mu = (float(mu[0]), float(mu[1]))
+        self.sensors = sensors
+        self.control_rate_hz = float(control_rate_hz)
+        self.dt = 1.0 / self.control_rate_hz
+        self.observation_space = spaces.Box(_OBS_LOW, _OBS_HIGH, dtype=np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(4,), dtype=np.float32)
+        self._episode: Optional[_core.Episode] = None
+        self._mu = 1.0
+        # Built once: the arguments are checked (and a bad vehicle or maneuver refused) here.
+        self._start(self.maneuvers[0], self.speed_kmh[0], self.mu[0], 0)
+
+    def _start(self, maneuver: str, speed_kmh: float, mu: float, seed: int) -> None:
+        self._episode = _core.Episode(
+            maneuver,
+            self.vehicle,
+            speed_kmh=speed_kmh,
+            mu=mu,
+            sensors=self.sensors,
+            seed=seed,
+            control_rate_hz=self.control_rate_hz,
+        )
+        self._mu = mu
+
+    def _observation(self) -> np.ndarray:
+        assert self._episode is not None
+        obs = self._episode.observation().astype(np.float32)
+        return np.clip(obs, _OBS_LOW, _OBS_HIGH)
+
+    def reset(
+        self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
+    ) -> Tuple[np.ndarray, Dict[str, Any]]:
+        super().reset(seed=seed)
+        options = dict(options or {})
+        rng = self.np_random
+        maneuver = options.pop("maneuver", None) or self.maneuvers[
+            int(rng.integers(len(self.maneuvers)))
+        ]
+        speed = options.pop("speed_kmh", None)
+        speed = float(rng.uniform(*self.speed_kmh)) if speed is None else float(speed)
+        mu = options.pop("mu", None)
+        mu = float(rng.uniform(*self.mu)) if mu is None else float(mu)
+        if options:
+            raise ValueError(f"unknown reset options: {sorted(options)}")
+        self._start(maneuver, speed, mu, int(rng.integers(2**63 - 1)))
+        return self._observation(), {"maneuver": maneuver, "speed_kmh": speed, "mu": mu}
+
+    def step(self, action: Any) -> Tuple[np.ndarray, float, bool, bool, Dict[str, Any]]:
+        if self._episode is None:
+            raise RuntimeError("call reset() before step()")
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != (4,):
+            raise ValueError(f"the action must have shape (4,), not {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"the action must be finite, not {a.tolist()}")
+        a = np.clip(a, -1.0, 1.0)
+        episode = self._episode
+        episode.step(a)
+        truth = episode.truth()
+        obs = self._observation()
+        # The reference from the observation (what the agent sees), the errors from the truth.
+        r_ref = float(obs[2])
+        beta_max = math.atan(0.02 * self._mu * GRAVITY_MPS2)
+        excess = max(0.0, abs(truth["sideslip_rad"]) - beta_max)
+        cost = (
+            (truth["yaw_rate_radps"] - r_ref) ** 2 / 0.1**2
+            + excess**2 / 0.01**2
+            + 0.1 * float(np.sum(a * a))
+        )
+        reward = float(-self.dt * cost)
+        ending = episode.ending
+        terminated = ending in ("spun", "left_course")
+        truncated = ending in ("completed", "finished")
+        info: Dict[str, Any] = {}
+        if ending is not None:
+            info["ending"] = ending
+            info["metrics"] = episode.report()
+        return obs, reward, bool(terminated), bool(truncated), info
