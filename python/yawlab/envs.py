@@ -20,6 +20,10 @@ from . import _core
 #: Gravity, m/s^2 (the sideslip bound's g).
 GRAVITY_MPS2 = 9.80665
 
+#: The largest cost per second of one control step; a spin or leaving the course costs it
+#: for the rest of the run's duration.
+COST_LIMIT = 10.0
+
 # Finite bounds of the observation (float32), in the order of ``_core.OBSERVATION``:
 # speed, yaw rate, yaw-rate reference, a_x, a_y, steering-wheel angle, four wheel speeds,
 # sideslip. Observations are clipped to them (sensor noise can reach past a physical bound).
@@ -48,11 +52,12 @@ class YawControlEnv(gym.Env):
     Reward per control step of length dt (s), with the true yaw rate r, reference r_ref,
     sideslip beta, its bound beta_max = atan(0.02 mu g) (Rajamani, sec. 8) and action a::
 
-        reward = -dt * ((r - r_ref)^2 / 0.1^2
-                        + max(0, |beta| - beta_max)^2 / 0.01^2
-                        + 0.1 * sum(a^2))
+        cost = (r - r_ref)^2 / 0.1^2 + max(0, |beta| - beta_max)^2 / 0.01^2 + 0.1 * sum(a^2)
+        reward = -dt * min(cost, COST_LIMIT)
 
-    Terminated when the car spins or leaves the course; truncated at the maneuver's end. At
+    and, when the car spins or leaves the course (terminated), ``-COST_LIMIT`` times the
+    time left of the run's duration: ending the run early never pays. Truncated at the
+    maneuver's end. At
     the end of an episode ``info["metrics"]`` holds the maneuver's metrics and
     ``info["ending"]`` how it ended.
     """
@@ -144,9 +149,12 @@ class YawControlEnv(gym.Env):
             + excess**2 / 0.01**2
             + 0.1 * float(np.sum(a * a))
         )
-        reward = float(-self.dt * cost)
+        reward = -self.dt * min(cost, COST_LIMIT)
         ending = episode.ending
         terminated = ending in ("spun", "left_course")
+        if terminated:
+            reward -= COST_LIMIT * max(0.0, episode.duration_s - episode.time_s)
+        reward = float(reward)
         truncated = ending in ("completed", "finished")
         info: Dict[str, Any] = {}
         if ending is not None:

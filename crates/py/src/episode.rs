@@ -240,6 +240,12 @@ impl Episode {
         self.inner.simulated_s()
     }
 
+    /// The run's longest duration, s (it may end earlier: see `ending`).
+    #[getter]
+    fn duration_s(&self) -> f64 {
+        self.inner.duration_s()
+    }
+
     /// Whether the sensors are ideal (the observation carries the true sideslip).
     #[getter]
     fn ideal_sensors(&self) -> bool {

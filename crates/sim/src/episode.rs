@@ -196,6 +196,11 @@ impl<V: Borrow<Vehicle>, M: ManeuverRef> Episode<V, M> {
         &self.trace
     }
 
+    /// The run's longest duration (the maneuver's, or the settings'), s.
+    pub fn duration_s(&self) -> f64 {
+        self.steps as f64 * self.settings.dt_s
+    }
+
     /// Simulated time so far, s.
     pub fn simulated_s(&self) -> f64 {
         self.state.time_s

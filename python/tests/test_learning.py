@@ -1,0 +1,50 @@
+"""Learning really happens: a cross-entropy search over a linear policy (per wheel, a
+torque share proportional to the yaw-rate error, plus an offset) trained on a few episodes
+of yawlab/YawControl-v0 beats the passive car on held-out ones."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+
+import yawlab  # noqa: F401  (registers the environments)
+
+TRAIN_SEEDS = (1, 2, 3, 4, 5, 6)
+HELD_OUT_SEEDS = tuple(range(100, 112))
+
+
+def episode_return(env: gym.Env, weights: np.ndarray, seed: int) -> tuple:
+    obs, _ = env.reset(seed=seed)
+    total = 0.0
+    while True:
+        error = obs[1] - obs[2]  # yaw rate - its reference, rad/s
+        action = np.clip(weights[:, 0] * error + weights[:, 1], -1.0, 1.0).astype(np.float32)
+        obs, reward, terminated, truncated, info = env.step(action)
+        total += reward
+        if terminated or truncated:
+            return total, terminated
+
+
+def test_a_cross_entropy_search_beats_the_passive_car():
+    env = gym.make("yawlab/YawControl-v0", speed_kmh=(70.0, 100.0), mu=(0.4, 1.0))
+    rng = np.random.default_rng(0)
+    mean, std = np.zeros(8), np.full(8, 2.0)
+    for _ in range(10):
+        population = mean + std * rng.standard_normal((16, 8))
+        scores = [
+            np.mean([episode_return(env, w.reshape(4, 2), s)[0] for s in TRAIN_SEEDS])
+            for w in population
+        ]
+        elite = population[np.argsort(scores)[-4:]]
+        mean, std = elite.mean(axis=0), elite.std(axis=0) + 0.1
+    learned = [episode_return(env, mean.reshape(4, 2), s) for s in HELD_OUT_SEEDS]
+    passive = [episode_return(env, np.zeros((4, 2)), s) for s in HELD_OUT_SEEDS]
+    learned_return = np.mean([r for r, _ in learned])
+    passive_return = np.mean([r for r, _ in passive])
+    # At least a quarter of the passive car's cost saved on episodes it never saw, and no
+    # more spins or excursions off the course.
+    assert learned_return > passive_return + 0.25 * abs(passive_return), (
+        learned_return,
+        passive_return,
+    )
+    assert sum(t for _, t in learned) <= sum(t for _, t in passive)
