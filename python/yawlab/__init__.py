@@ -19,4 +19,8 @@ from .tire import Tire
 
 __all__ = ["Tire", "TireFileError", "VehicleFileError", "YawlabError", "__version__"]
 
-gymnasium.register(id="yawlab/YawControl-v0", entry_point="yawlab.envs:YawControlEnv")
+gymnasium.register(
+    id="yawlab/YawControl-v0",
+    entry_point="yawlab.envs:YawControlEnv",
+    vector_entry_point="yawlab.envs:YawControlVectorEnv",
+)

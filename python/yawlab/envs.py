@@ -9,11 +9,13 @@ and the sideslip inside its bound with little effort.
 from __future__ import annotations
 
 import math
-from typing import Any, Dict, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
 
 from . import _core
 
@@ -29,6 +31,34 @@ COST_LIMIT = 10.0
 # sideslip. Observations are clipped to them (sensor noise can reach past a physical bound).
 _OBS_LOW = np.array([0, -5, -5, -30, -30, -20, -50, -50, -50, -50, -math.pi], np.float32)
 _OBS_HIGH = np.array([100, 5, 5, 30, 30, 20, 500, 500, 500, 500, math.pi], np.float32)
+
+
+def _reward(
+    yaw_rate: np.ndarray,
+    reference: np.ndarray,
+    sideslip: np.ndarray,
+    mu: np.ndarray,
+    action: np.ndarray,
+    dt: float,
+    terminated: np.ndarray,
+    time_left: np.ndarray,
+) -> np.ndarray:
+    """The reward of :class:`YawControlEnv` (its docstring has the formula), per env."""
+    beta_max = np.arctan(0.02 * mu * GRAVITY_MPS2)
+    excess = np.maximum(0.0, np.abs(sideslip) - beta_max)
+    cost = (
+        (yaw_rate - reference) ** 2 / 0.1**2
+        + excess**2 / 0.01**2
+        + 0.1 * np.sum(action * action, axis=-1)
+    )
+    reward = -dt * np.minimum(cost, COST_LIMIT)
+    return reward - np.where(terminated, COST_LIMIT * np.maximum(0.0, time_left), 0.0)
+
+
+def _check_ranges(speed_kmh: Tuple[float, float], mu: Tuple[float, float]) -> None:
+    for name, (lo, hi) in (("speed_kmh", speed_kmh), ("mu", mu)):
+        if not (0 < lo <= hi and math.isfinite(hi)):
+            raise ValueError(f"{name} must be (low, high) with 0 < low <= high, not {(lo, hi)}")
 
 
 class YawControlEnv(gym.Env):
@@ -75,9 +105,7 @@ class YawControlEnv(gym.Env):
     ) -> None:
         if not maneuvers:
             raise ValueError("maneuvers must name at least one maneuver")
-        for name, (lo, hi) in (("speed_kmh", speed_kmh), ("mu", mu)):
-            if not (0 < lo <= hi and math.isfinite(hi)):
-                raise ValueError(f"{name} must be (low, high) with 0 < low <= high, not {(lo, hi)}")
+        _check_ranges(speed_kmh, mu)
         self.vehicle = vehicle
         self.maneuvers = tuple(maneuvers)
         self.speed_kmh = (float(speed_kmh[0]), float(speed_kmh[1]))
@@ -140,24 +168,143 @@ class YawControlEnv(gym.Env):
         episode.step(a)
         truth = episode.truth()
         obs = self._observation()
-        # The reference from the observation (what the agent sees), the errors from the truth.
-        r_ref = float(obs[2])
-        beta_max = math.atan(0.02 * self._mu * GRAVITY_MPS2)
-        excess = max(0.0, abs(truth["sideslip_rad"]) - beta_max)
-        cost = (
-            (truth["yaw_rate_radps"] - r_ref) ** 2 / 0.1**2
-            + excess**2 / 0.01**2
-            + 0.1 * float(np.sum(a * a))
-        )
-        reward = -self.dt * min(cost, COST_LIMIT)
         ending = episode.ending
         terminated = ending in ("spun", "left_course")
-        if terminated:
-            reward -= COST_LIMIT * max(0.0, episode.duration_s - episode.time_s)
-        reward = float(reward)
+        # The reference from the observation (what the agent sees), the errors from the truth.
+        reward = float(
+            _reward(
+                np.float64(truth["yaw_rate_radps"]),
+                np.float64(obs[2]),
+                np.float64(truth["sideslip_rad"]),
+                np.float64(self._mu),
+                a,
+                self.dt,
+                np.bool_(terminated),
+                np.float64(episode.duration_s - episode.time_s),
+            )
+        )
         truncated = ending in ("completed", "finished")
         info: Dict[str, Any] = {}
         if ending is not None:
             info["ending"] = ending
             info["metrics"] = episode.report()
         return obs, reward, bool(terminated), bool(truncated), info
+
+
+class YawControlVectorEnv(VectorEnv):
+    """``num_envs`` :class:`YawControlEnv` episodes stepped in one native call, in parallel
+    (``threads``, 0: one per core) with the GIL released: ``gymnasium.make_vec(
+    "yawlab/YawControl-v0", num_envs=N)``. The same arguments as :class:`YawControlEnv`.
+
+    Autoreset: next step (``metadata["autoreset_mode"]``): the step after a sub-env ended
+    resets it, ignores its action, and returns its first observation with reward 0 and
+    neither flag set. Each sub-env steps on its own, so results do not depend on
+    ``threads``. ``reset(options=...)`` fixes ``maneuver``, ``speed_kmh`` or ``mu`` for every
+    sub-env. At the end of a sub-env's episode ``info["ending"][i]`` says how it ended.
+    """
+
+    metadata: Dict[str, Any] = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        vehicle: str = "seed_car",
+        maneuvers: Sequence[str] = ("lane_change", "sine_with_dwell"),
+        speed_kmh: Tuple[float, float] = (60.0, 100.0),
+        mu: Tuple[float, float] = (0.5, 1.0),
+        sensors: str = "production",
+        control_rate_hz: float = 100.0,
+        threads: int = 0,
+    ) -> None:
+        if num_envs < 1:
+            raise ValueError(f"num_envs must be at least 1, not {num_envs}")
+        if not maneuvers:
+            raise ValueError("maneuvers must name at least one maneuver")
+        _check_ranges(speed_kmh, mu)
+        self.num_envs = int(num_envs)
+        self.maneuvers = tuple(maneuvers)
+        self.speed_kmh = (float(speed_kmh[0]), float(speed_kmh[1]))
+        self.mu = (float(mu[0]), float(mu[1]))
+        self.dt = 1.0 / float(control_rate_hz)
+        self.single_observation_space = spaces.Box(_OBS_LOW, _OBS_HIGH, dtype=np.float32)
+        self.single_action_space = spaces.Box(-1.0, 1.0, shape=(4,), dtype=np.float32)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._batch = _core.EpisodeBatch(
+            self.num_envs,
+            vehicle,
+            sensors=sensors,
+            control_rate_hz=float(control_rate_hz),
+            threads=int(threads),
+        )
+        self._mu = np.ones(self.num_envs)
+        self._autoreset = np.zeros(self.num_envs, dtype=bool)
+        self._fixed: Dict[str, Any] = {}
+        # Checks the maneuvers and the vehicle now.
+        for name in self.maneuvers:
+            self._batch.reset(0, name, self.speed_kmh[0], self.mu[0], 0)
+
+    def _reset_one(self, i: int) -> None:
+        rng = self.np_random
+        fixed = self._fixed
+        maneuver = fixed.get("maneuver") or self.maneuvers[int(rng.integers(len(self.maneuvers)))]
+        speed = fixed.get("speed_kmh")
+        speed = float(rng.uniform(*self.speed_kmh)) if speed is None else float(speed)
+        mu = fixed.get("mu")
+        mu = float(rng.uniform(*self.mu)) if mu is None else float(mu)
+        self._batch.reset(i, maneuver, speed, mu, int(rng.integers(2**63 - 1)))
+        self._mu[i] = mu
+
+    def _observations(self, state: Dict[str, Any]) -> np.ndarray:
+        return np.clip(state["observation"].astype(np.float32), _OBS_LOW, _OBS_HIGH)
+
+    def reset(
+        self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
+    ) -> Tuple[np.ndarray, Dict[str, Any]]:
+        super().reset(seed=seed)
+        options = dict(options or {})
+        fixed = {k: options.pop(k) for k in ("maneuver", "speed_kmh", "mu") if k in options}
+        if options:
+            raise ValueError(f"unknown reset options: {sorted(options)}")
+        self._fixed = fixed
+        for i in range(self.num_envs):
+            self._reset_one(i)
+        self._autoreset[:] = False
+        return self._observations(self._batch.state()), {}
+
+    def step(
+        self, actions: Any
+    ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, Dict[str, Any]]:
+        a = np.asarray(actions, dtype=np.float64)
+        if a.shape != (self.num_envs, 4):
+            raise ValueError(f"the actions must have shape ({self.num_envs}, 4), not {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError("the actions must be finite")
+        a = np.ascontiguousarray(np.clip(a, -1.0, 1.0))
+        resetting = self._autoreset.copy()
+        for i in np.flatnonzero(resetting):
+            self._reset_one(int(i))
+        self._batch.step(a, (~resetting).tolist())
+        state = self._batch.state()
+        obs = self._observations(state)
+        endings: List[Optional[str]] = state["ending"]
+        ended = np.array([e is not None for e in endings]) & ~resetting
+        terminated = ended & np.array([e in ("spun", "left_course") for e in endings])
+        truncated = ended & ~terminated
+        rewards = _reward(
+            state["yaw_rate_radps"],
+            obs[:, 2].astype(np.float64),
+            state["sideslip_rad"],
+            self._mu,
+            a,
+            self.dt,
+            terminated,
+            state["duration_s"] - state["time_s"],
+        )
+        rewards = np.where(resetting, 0.0, rewards)
+        self._autoreset = terminated | truncated
+        info: Dict[str, Any] = {}
+        if ended.any():
+            info["ending"] = np.array([e if d else None for e, d in zip(endings, ended)], dtype=object)
+            info["_ending"] = ended
+        return obs, rewards.astype(np.float64), terminated, truncated, info

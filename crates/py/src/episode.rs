@@ -6,11 +6,13 @@ use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::sync::Arc;
 use yawlab_maneuvers::ManeuverOptions;
 use yawlab_sim::{
     ActuatorCommand, ControllerTelemetry, Ending, Maneuver, RunSettings, SensorModel,
 };
 use yawlab_vehicle::bicycle::SingleTrack;
+
 use yawlab_vehicle::Vehicle;
 
 use crate::errors::VehicleFileError;
@@ -30,15 +32,15 @@ pub const OBSERVATION: [&str; 11] = [
     "sideslip_rad",
 ];
 
-/// A maneuver in progress with a vehicle, stepped by an agent.
+/// A maneuver in progress with a vehicle, stepped by an agent (the Rust side of
+/// [`Episode`] and of each episode of [`crate::batch::EpisodeBatch`]).
 ///
 /// The action is four numbers in [-1, 1], one per wheel (FL, FR, RL, RR): a negative value
 /// brakes that wheel with that share of its brake's largest torque; a positive one drives it
 /// with that share of its motor's largest torque (nothing on a wheel without a motor). They
 /// are added to the driver's torques, as a stability controller's are.
-#[pyclass(unsendable, module = "yawlab._core")]
-pub struct Episode {
-    inner: yawlab_sim::Episode<Vehicle, Box<dyn Maneuver>>,
+pub(crate) struct AgentEpisode {
+    inner: yawlab_sim::Episode<Arc<Vehicle>, Box<dyn Maneuver>>,
     single_track: SingleTrack,
     steering_ratio: f64,
     /// Largest brake and drive torque changes per wheel, N*m.
@@ -49,12 +51,194 @@ pub struct Episode {
     ideal: bool,
 }
 
+/// How an episode is set up (see [`Episode`]'s constructor).
+#[derive(Clone, Debug)]
+pub(crate) struct EpisodeSpec {
+    pub maneuver: String,
+    pub speed_kmh: Option<f64>,
+    pub mu: Option<f64>,
+    pub split_mu: Option<(f64, f64)>,
+    pub mirrored: bool,
+    pub duration_s: Option<f64>,
+    pub sensors: String,
+    pub seed: u64,
+    pub control_rate_hz: f64,
+}
+
+/// A catalogue maneuver in progress, stepped by an agent's per-wheel torque changes.
+///
+/// The action is four numbers in [-1, 1], one per wheel (FL, FR, RL, RR): a negative value
+/// brakes that wheel with that share of its brake's largest torque; a positive one drives it
+/// with that share of its motor's largest torque (nothing on a wheel without a motor). They
+/// are added to the driver's torques, as a stability controller's are.
+#[pyclass(unsendable, module = "yawlab._core")]
+pub struct Episode {
+    inner: AgentEpisode,
+}
+
 fn ending_name(e: Ending) -> &'static str {
     match e {
         Ending::Completed => "completed",
         Ending::Spun => "spun",
         Ending::LeftCourse => "left_course",
         Ending::Finished => "finished",
+    }
+}
+
+impl AgentEpisode {
+    /// Start the episode `spec` describes with `vehicle`.
+    pub(crate) fn new(vehicle: Arc<Vehicle>, spec: &EpisodeSpec) -> PyResult<Self> {
+        let positive = |name: &str, v: Option<f64>| match v {
+            Some(x) if !(x.is_finite() && x > 0.0) => Err(PyValueError::new_err(format!(
+                "{name} must be a finite number > 0, not {x}"
+            ))),
+            _ => Ok(()),
+        };
+        positive("speed_kmh", spec.speed_kmh)?;
+        positive("mu", spec.mu)?;
+        positive("duration_s", spec.duration_s)?;
+        positive("control_rate_hz", Some(spec.control_rate_hz))?;
+        if let Some((l, r)) = spec.split_mu {
+            positive("split_mu[0]", Some(l))?;
+            positive("split_mu[1]", Some(r))?;
+        }
+        let (sensor_model, ideal) = match spec.sensors.as_str() {
+            "production" => (SensorModel::production(spec.seed), false),
+            "ideal" => (SensorModel::Ideal, true),
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "sensors must be 'production' or 'ideal', not {other:?}"
+                )))
+            }
+        };
+        let p = vehicle.params();
+        let options = ManeuverOptions {
+            speed_kmh: spec.speed_kmh,
+            mu: spec.mu,
+            split_mu: spec.split_mu,
+            mirrored: spec.mirrored,
+            duration_s: spec.duration_s,
+            body_width_m: Some(p.geometry.body_width_m),
+        };
+        let Some(m) = yawlab_maneuvers::build(&spec.maneuver, &options) else {
+            return Err(PyValueError::new_err(format!(
+                "unknown maneuver {:?}; the maneuvers are {}",
+                spec.maneuver,
+                yawlab_maneuvers::names().join(", ")
+            )));
+        };
+        let driven = p.powertrain.driven.wheels();
+        let t = p.powertrain.max_wheel_torque_nm;
+        let (bf, br) = (p.brakes.max_torque_front_nm, p.brakes.max_torque_rear_nm);
+        let settings = RunSettings {
+            sensors: sensor_model,
+            ..RunSettings::default()
+        };
+        let road_mu = match spec.split_mu {
+            Some((l, r)) => l.min(r),
+            None => spec.mu.unwrap_or(1.0),
+        };
+        Ok(Self {
+            single_track: SingleTrack::from_vehicle(&vehicle),
+            steering_ratio: p.steering.ratio,
+            brake_max_nm: [bf, bf, br, br],
+            drive_max_nm: driven.map(|d| if d { t } else { 0.0 }),
+            mu: road_mu,
+            ideal,
+            inner: yawlab_sim::Episode::new(vehicle, m, spec.control_rate_hz, settings),
+        })
+    }
+
+    /// The observation (see [`Episode::observation`]).
+    pub(crate) fn observation(&self) -> [f64; 11] {
+        let r = self.inner.observation().reading;
+        let road_wheel = r.steering_wheel_angle_rad / self.steering_ratio;
+        let reference = if r.speed_mps > 1.0 {
+            self.single_track
+                .yaw_rate_reference_radps(r.speed_mps, road_wheel, self.mu)
+        } else {
+            0.0
+        };
+        let w = r.wheel_speed_radps;
+        [
+            r.speed_mps,
+            r.yaw_rate_radps,
+            reference,
+            r.ax_mps2,
+            r.ay_mps2,
+            r.steering_wheel_angle_rad,
+            w[0],
+            w[1],
+            w[2],
+            w[3],
+            r.true_sideslip_rad.unwrap_or(0.0),
+        ]
+    }
+
+    /// The true yaw rate (rad/s) and sideslip (rad) now.
+    pub(crate) fn truth(&self) -> (f64, f64) {
+        let (s, _) = self.inner.state();
+        (s.yaw_rate_radps, s.sideslip_rad())
+    }
+
+    /// Check an action (four finite values in [-1, 1]).
+    pub(crate) fn check_action(a: &[f64]) -> PyResult<()> {
+        if a.len() != 4 {
+            return Err(PyValueError::new_err(format!(
+                "the action has {} values, not 4 (one per wheel: FL, FR, RL, RR)",
+                a.len()
+            )));
+        }
+        if let Some(i) = a.iter().position(|v| !(v.is_finite() && v.abs() <= 1.0)) {
+            return Err(PyValueError::new_err(format!(
+                "action[{i}] is {}: each value must be finite and within [-1, 1]",
+                a[i]
+            )));
+        }
+        Ok(())
+    }
+
+    /// One control period with a checked action.
+    pub(crate) fn step(&mut self, a: &[f64]) {
+        let mut command = ActuatorCommand::default();
+        for (i, &ai) in a.iter().enumerate() {
+            if ai < 0.0 {
+                command.brake_torque_delta_nm[i] = -ai * self.brake_max_nm[i];
+            } else {
+                command.drive_torque_delta_nm[i] = ai * self.drive_max_nm[i];
+            }
+        }
+        self.inner.step(command, ControllerTelemetry::default());
+    }
+
+    pub(crate) fn ending(&self) -> Option<&'static str> {
+        self.inner.ending().map(ending_name)
+    }
+
+    pub(crate) fn time_s(&self) -> f64 {
+        self.inner.simulated_s()
+    }
+
+    pub(crate) fn duration_s(&self) -> f64 {
+        self.inner.duration_s()
+    }
+
+    /// The maneuver's metrics so far, as dicts.
+    pub(crate) fn report<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.inner
+            .report()
+            .metrics
+            .into_iter()
+            .map(|m| {
+                let d = PyDict::new(py);
+                d.set_item("name", m.name)?;
+                d.set_item("value", m.value)?;
+                d.set_item("unit", m.unit)?;
+                d.set_item("criterion", m.criterion)?;
+                d.set_item("passed", m.pass)?;
+                Ok(d)
+            })
+            .collect()
     }
 }
 
@@ -82,65 +266,20 @@ impl Episode {
         seed: u64,
         control_rate_hz: f64,
     ) -> PyResult<Self> {
-        let positive = |name: &str, v: Option<f64>| match v {
-            Some(x) if !(x.is_finite() && x > 0.0) => Err(PyValueError::new_err(format!(
-                "{name} must be a finite number > 0, not {x}"
-            ))),
-            _ => Ok(()),
-        };
-        positive("speed_kmh", speed_kmh)?;
-        positive("mu", mu)?;
-        positive("duration_s", duration_s)?;
-        positive("control_rate_hz", Some(control_rate_hz))?;
-        if let Some((l, r)) = split_mu {
-            positive("split_mu[0]", Some(l))?;
-            positive("split_mu[1]", Some(r))?;
-        }
-        let (sensor_model, ideal) = match sensors {
-            "production" => (SensorModel::production(seed), false),
-            "ideal" => (SensorModel::Ideal, true),
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "sensors must be 'production' or 'ideal', not {other:?}"
-                )))
-            }
-        };
-        let car = yawlab_vehicle::load_vehicle(vehicle)
-            .map_err(|e| VehicleFileError::new_err(e.to_string()))?;
-        let p = car.params();
-        let options = ManeuverOptions {
+        let car = load_vehicle(vehicle)?;
+        let spec = EpisodeSpec {
+            maneuver: maneuver.to_string(),
             speed_kmh,
             mu,
             split_mu,
             mirrored,
             duration_s,
-            body_width_m: Some(p.geometry.body_width_m),
-        };
-        let Some(m) = yawlab_maneuvers::build(maneuver, &options) else {
-            return Err(PyValueError::new_err(format!(
-                "unknown maneuver {maneuver:?}; the maneuvers are {}",
-                yawlab_maneuvers::names().join(", ")
-            )));
-        };
-        let driven = p.powertrain.driven.wheels();
-        let t = p.powertrain.max_wheel_torque_nm;
-        let (bf, br) = (p.brakes.max_torque_front_nm, p.brakes.max_torque_rear_nm);
-        let settings = RunSettings {
-            sensors: sensor_model,
-            ..RunSettings::default()
-        };
-        let road_mu = match split_mu {
-            Some((l, r)) => l.min(r),
-            None => mu.unwrap_or(1.0),
+            sensors: sensors.to_string(),
+            seed,
+            control_rate_hz,
         };
         Ok(Self {
-            single_track: SingleTrack::from_vehicle(&car),
-            steering_ratio: p.steering.ratio,
-            brake_max_nm: [bf, bf, br, br],
-            drive_max_nm: driven.map(|d| if d { t } else { 0.0 }),
-            mu: road_mu,
-            ideal,
-            inner: yawlab_sim::Episode::new(car, m, control_rate_hz, settings),
+            inner: AgentEpisode::new(Arc::new(car), &spec)?,
         })
     }
 
@@ -150,35 +289,13 @@ impl Episode {
     /// (rad/s), a_x, a_y (m/s^2), steering-wheel angle (rad), the four wheel speeds (rad/s),
     /// and the true sideslip (rad) with ideal sensors (0 with production ones).
     fn observation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let r = self.inner.observation().reading;
-        let road_wheel = r.steering_wheel_angle_rad / self.steering_ratio;
-        let reference = if r.speed_mps > 1.0 {
-            self.single_track
-                .yaw_rate_reference_radps(r.speed_mps, road_wheel, self.mu)
-        } else {
-            0.0
-        };
-        let w = r.wheel_speed_radps;
-        let values = vec![
-            r.speed_mps,
-            r.yaw_rate_radps,
-            reference,
-            r.ax_mps2,
-            r.ay_mps2,
-            r.steering_wheel_angle_rad,
-            w[0],
-            w[1],
-            w[2],
-            w[3],
-            r.true_sideslip_rad.unwrap_or(0.0),
-        ];
-        PyArray1::from_vec(py, values)
+        PyArray1::from_vec(py, self.inner.observation().to_vec())
     }
 
     /// The plant's true state now: a dict of time_s, speed_mps, yaw_rate_radps,
     /// sideslip_rad, x_m, y_m, yaw_rad (for rewards; an agent should not observe it).
     fn truth<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let (s, _) = self.inner.state();
+        let (s, _) = self.inner.inner.state();
         let d = PyDict::new(py);
         d.set_item("time_s", s.time_s)?;
         d.set_item("speed_mps", s.speed_mps())?;
@@ -197,47 +314,28 @@ impl Episode {
         let a = action
             .as_slice()
             .map_err(|e| PyValueError::new_err(format!("the action must be contiguous: {e}")))?;
-        if a.len() != 4 {
-            return Err(PyValueError::new_err(format!(
-                "the action has {} values, not 4 (one per wheel: FL, FR, RL, RR)",
-                a.len()
-            )));
-        }
-        if let Some(i) = a.iter().position(|v| !(v.is_finite() && v.abs() <= 1.0)) {
-            return Err(PyValueError::new_err(format!(
-                "action[{i}] is {}: each value must be finite and within [-1, 1]",
-                a[i]
-            )));
-        }
-        let mut command = ActuatorCommand::default();
-        for (i, &ai) in a.iter().enumerate() {
-            if ai < 0.0 {
-                command.brake_torque_delta_nm[i] = -ai * self.brake_max_nm[i];
-            } else {
-                command.drive_torque_delta_nm[i] = ai * self.drive_max_nm[i];
-            }
-        }
-        self.inner.step(command, ControllerTelemetry::default());
+        AgentEpisode::check_action(a)?;
+        self.inner.step(a);
         Ok(())
     }
 
     /// True once the run has ended.
     #[getter]
     fn done(&self) -> bool {
-        self.inner.done()
+        self.inner.inner.done()
     }
 
     /// How the run ended: "completed" (its duration), "finished" (the maneuver ended it),
     /// "spun", "left_course"; None while it runs.
     #[getter]
     fn ending(&self) -> Option<&'static str> {
-        self.inner.ending().map(ending_name)
+        self.inner.ending()
     }
 
     /// Simulated time, s.
     #[getter]
     fn time_s(&self) -> f64 {
-        self.inner.simulated_s()
+        self.inner.time_s()
     }
 
     /// The run's longest duration, s (it may end earlier: see `ending`).
@@ -249,25 +347,17 @@ impl Episode {
     /// Whether the sensors are ideal (the observation carries the true sideslip).
     #[getter]
     fn ideal_sensors(&self) -> bool {
-        self.ideal
+        self.inner.ideal
     }
 
     /// The maneuver's metrics on the run so far: a list of dicts with name, value, unit,
     /// criterion (or None) and passed (or None).
     fn report<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
-        self.inner
-            .report()
-            .metrics
-            .into_iter()
-            .map(|m| {
-                let d = PyDict::new(py);
-                d.set_item("name", m.name)?;
-                d.set_item("value", m.value)?;
-                d.set_item("unit", m.unit)?;
-                d.set_item("criterion", m.criterion)?;
-                d.set_item("passed", m.pass)?;
-                Ok(d)
-            })
-            .collect()
+        self.inner.report(py)
     }
+}
+
+/// A vehicle preset or TOML file; `VehicleFileError` when it cannot be loaded.
+pub(crate) fn load_vehicle(spec: &str) -> PyResult<Vehicle> {
+    yawlab_vehicle::load_vehicle(spec).map_err(|e| VehicleFileError::new_err(e.to_string()))
 }

@@ -2,6 +2,7 @@
 //! closed loop (an episode of a catalogue maneuver) from Rust, with numpy arrays in and out. Errors become Python exceptions
 //! ([`errors`]); a Rust panic becomes a `pyo3_runtime.PanicException`, never an abort.
 
+mod batch;
 mod episode;
 mod errors;
 mod tire;
@@ -14,6 +15,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     m.add_class::<tire::Tire>()?;
     m.add_class::<episode::Episode>()?;
+    m.add_class::<batch::EpisodeBatch>()?;
     m.add("OBSERVATION", episode::OBSERVATION.to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -1,0 +1,177 @@
+//! `yawlab._core.EpisodeBatch`: many episodes stepped in one call, in parallel on a rayon
+//! pool of a given size, with the GIL released (the native half of the vector environment).
+//! Each episode steps on its own, so the results do not depend on the number of threads.
+
+use std::sync::Arc;
+
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+use yawlab_vehicle::Vehicle;
+
+use crate::episode::{load_vehicle, AgentEpisode, EpisodeSpec};
+
+/// `n` episodes of one vehicle, each (re)started with its own maneuver, speed, road and seed,
+/// stepped together.
+#[pyclass(unsendable, module = "yawlab._core")]
+pub struct EpisodeBatch {
+    vehicle: Arc<Vehicle>,
+    sensors: String,
+    control_rate_hz: f64,
+    episodes: Vec<Option<AgentEpisode>>,
+    pool: rayon::ThreadPool,
+}
+
+#[pymethods]
+impl EpisodeBatch {
+    /// `n` episode slots for the vehicle preset or TOML file `vehicle`, with `sensors`
+    /// ("production" or "ideal") at `control_rate_hz`, stepped by `threads` threads (0: one
+    /// per core).
+    #[new]
+    #[pyo3(signature = (n, vehicle = "seed_car", *, sensors = "production",
+        control_rate_hz = 100.0, threads = 0))]
+    fn new(
+        n: usize,
+        vehicle: &str,
+        sensors: &str,
+        control_rate_hz: f64,
+        threads: usize,
+    ) -> PyResult<Self> {
+        if n == 0 {
+            return Err(PyValueError::new_err("n must be at least 1"));
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| PyValueError::new_err(format!("cannot start {threads} threads: {e}")))?;
+        Ok(Self {
+            vehicle: Arc::new(load_vehicle(vehicle)?),
+            sensors: sensors.to_string(),
+            control_rate_hz,
+            episodes: (0..n).map(|_| None).collect(),
+            pool,
+        })
+    }
+
+    /// Number of episode slots.
+    fn __len__(&self) -> usize {
+        self.episodes.len()
+    }
+
+    /// (Re)start slot `i` with `maneuver` at `speed_kmh` on a road of friction `mu`, its
+    /// sensors seeded by `seed`.
+    fn reset(
+        &mut self,
+        i: usize,
+        maneuver: &str,
+        speed_kmh: f64,
+        mu: f64,
+        seed: u64,
+    ) -> PyResult<()> {
+        let n = self.episodes.len();
+        let slot = self
+            .episodes
+            .get_mut(i)
+            .ok_or_else(|| PyValueError::new_err(format!("slot {i} of {n}")))?;
+        let spec = EpisodeSpec {
+            maneuver: maneuver.to_string(),
+            speed_kmh: Some(speed_kmh),
+            mu: Some(mu),
+            split_mu: None,
+            mirrored: false,
+            duration_s: None,
+            sensors: self.sensors.clone(),
+            seed,
+            control_rate_hz: self.control_rate_hz,
+        };
+        *slot = Some(AgentEpisode::new(self.vehicle.clone(), &spec)?);
+        Ok(())
+    }
+
+    /// Step every slot whose `step[i]` is true with its row of `actions` (n x 4, each value
+    /// finite and in [-1, 1]) for one control period, in parallel. Raises ValueError for a
+    /// bad action (naming its row) or a slot not started.
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        actions: PyReadonlyArray2<'_, f64>,
+        step: Vec<bool>,
+    ) -> PyResult<()> {
+        let n = self.episodes.len();
+        let shape = actions.shape();
+        if shape != [n, 4] || step.len() != n {
+            return Err(PyValueError::new_err(format!(
+                "actions must be {n} x 4 and step {n} flags, not {shape:?} and {}",
+                step.len()
+            )));
+        }
+        let a = actions
+            .as_slice()
+            .map_err(|e| PyValueError::new_err(format!("actions must be contiguous: {e}")))?;
+        for (i, row) in a.chunks_exact(4).enumerate() {
+            if step[i] {
+                AgentEpisode::check_action(row)
+                    .map_err(|e| PyValueError::new_err(format!("row {i}: {e}")))?;
+                if self.episodes[i].is_none() {
+                    return Err(PyValueError::new_err(format!("slot {i} was never reset")));
+                }
+            }
+        }
+        let episodes = &mut self.episodes;
+        let pool = &self.pool;
+        py.detach(|| {
+            pool.install(|| {
+                episodes
+                    .par_iter_mut()
+                    .zip(a.par_chunks_exact(4))
+                    .zip(step.par_iter())
+                    .for_each(|((e, row), &go)| {
+                        if let (true, Some(e)) = (go, e.as_mut()) {
+                            e.step(row);
+                        }
+                    })
+            })
+        });
+        Ok(())
+    }
+
+    /// The slots' state: a dict of `observation` (n x 11, as `Episode.observation`),
+    /// `yaw_rate_radps`, `sideslip_rad` (true), `time_s`, `duration_s`, and `ending` (a
+    /// list of str or None).
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let n = self.episodes.len();
+        let mut obs = vec![0.0; n * 11];
+        let (mut r, mut beta, mut t, mut dur) =
+            (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut ending = Vec::with_capacity(n);
+        for (i, e) in self.episodes.iter().enumerate() {
+            let Some(e) = e else {
+                ending.push(None);
+                continue;
+            };
+            obs[i * 11..(i + 1) * 11].copy_from_slice(&e.observation());
+            (r[i], beta[i]) = e.truth();
+            (t[i], dur[i]) = (e.time_s(), e.duration_s());
+            ending.push(e.ending());
+        }
+        let d = PyDict::new(py);
+        let obs = PyArray1::from_vec(py, obs).reshape([n, 11])?;
+        d.set_item("observation", obs)?;
+        d.set_item("yaw_rate_radps", PyArray1::from_vec(py, r))?;
+        d.set_item("sideslip_rad", PyArray1::from_vec(py, beta))?;
+        d.set_item("time_s", PyArray1::from_vec(py, t))?;
+        d.set_item("duration_s", PyArray1::from_vec(py, dur))?;
+        d.set_item("ending", ending)?;
+        Ok(d)
+    }
+
+    /// Slot `i`'s maneuver metrics (as `Episode.report`).
+    fn report<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        match self.episodes.get(i) {
+            Some(Some(e)) => e.report(py),
+            _ => Err(PyValueError::new_err(format!("slot {i} was never reset"))),
+        }
+    }
+}
