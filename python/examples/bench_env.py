@@ -1,0 +1,86 @@
+"""Steps per second of yawlab/YawControl-v0, measured in one run (a benchmark, not a test).
+
+- the Rust loop alone: `_core.EpisodeBatch.step` on N episodes without reading any state back
+  (one Python call per N env-steps; 10 plant steps each at the default 100 Hz, every step
+  recorded in each episode's trace);
+- the single env through Python and Gymnasium (`gymnasium.make`, one step per call);
+- the vector env (`gymnasium.make_vec`) at N = 1, 16, 64, 256.
+
+Run: `python python/examples/bench_env.py` (after `pip install ./python`).
+"""
+
+from __future__ import annotations
+
+import time
+
+import gymnasium as gym
+import numpy as np
+
+import yawlab  # noqa: F401
+from yawlab import _core
+
+SECONDS = 2.0
+
+
+def rate(step, per_call: int) -> float:
+    """env-steps per second of `step()`, each call doing `per_call` env-steps."""
+    calls, start = 0, time.perf_counter()
+    while time.perf_counter() - start < SECONDS:
+        step()
+        calls += 1
+    return calls * per_call / (time.perf_counter() - start)
+
+
+def rust_loop(n: int) -> float:
+    batch = _core.EpisodeBatch(n)
+    actions = np.zeros((n, 4))
+    go = [True] * n
+    calls = [0]
+
+    def step():
+        # Every 700 control steps (7 s of the 8 s constant-radius run) all restart, so no
+        # step is an ended episode's no-op; the restarts are part of the cost.
+        if calls[0] % 700 == 0:
+            for i in range(n):
+                batch.reset(i, "constant_radius", 60.0, 1.0, i)
+        batch.step(actions, go)
+        calls[0] += 1
+
+    return rate(step, n)
+
+
+def single_env() -> float:
+    env = gym.make("yawlab/YawControl-v0", maneuvers=("constant_radius",))
+    env.reset(seed=0)
+    a = np.zeros(4, np.float32)
+
+    def step():
+        *_, terminated, truncated, _ = env.step(a)
+        if terminated or truncated:
+            env.reset()
+
+    return rate(step, 1)
+
+
+def vector_env(n: int) -> float:
+    env = gym.make_vec("yawlab/YawControl-v0", num_envs=n, maneuvers=("constant_radius",))
+    env.reset(seed=0)
+    a = np.zeros((n, 4), np.float32)
+    return rate(lambda: env.step(a), n)
+
+
+def main() -> None:
+    print(f"{'what':<34} {'env-steps/s':>12}")
+    rows = [("Rust loop, N = 64", rust_loop(64)), ("Rust loop, N = 256", rust_loop(256))]
+    rows.append(("single env through Gymnasium", single_env()))
+    for n in (1, 16, 64, 256):
+        rows.append((f"vector env, N = {n}", vector_env(n)))
+    for what, r in rows:
+        print(f"{what:<34} {r:>12.0f}")
+    rust64 = rows[0][1]
+    vec64 = dict(rows)["vector env, N = 64"]
+    print(f"Python overhead of the vector env at N = 64: {100 * (rust64 / vec64 - 1):.0f} %")
+
+
+if __name__ == "__main__":
+    main()
