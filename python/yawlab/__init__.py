@@ -4,6 +4,8 @@
   evaluated over numpy arrays with broadcasting.
 - ``gymnasium.make("yawlab/YawControl-v0")`` (:class:`yawlab.envs.YawControlEnv`): keep a
   car a driver steers through a maneuver on its yaw-rate reference with per-wheel torques.
+- :func:`run_maneuver`: a whole catalogue maneuver with a Rust controller by name or a
+  Python policy; its metrics and trace.
 - :class:`YawlabError` and its subclasses :class:`TireFileError`,
   :class:`VehicleFileError`: what goes wrong with yawlab's inputs.
 
@@ -15,9 +17,17 @@ from __future__ import annotations
 import gymnasium
 
 from ._core import TireFileError, VehicleFileError, YawlabError, __version__
+from .run import run_maneuver
 from .tire import Tire
 
-__all__ = ["Tire", "TireFileError", "VehicleFileError", "YawlabError", "__version__"]
+__all__ = [
+    "Tire",
+    "TireFileError",
+    "VehicleFileError",
+    "YawlabError",
+    "__version__",
+    "run_maneuver",
+]
 
 gymnasium.register(
     id="yawlab/YawControl-v0",

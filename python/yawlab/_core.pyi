@@ -63,6 +63,22 @@ class Episode:
     @property
     def ideal_sensors(self) -> bool: ...
     def report(self) -> List[Dict[str, Any]]: ...
+    def trace(self) -> Dict[str, npt.NDArray[np.float64]]: ...
+
+def run_maneuver(
+    maneuver: str,
+    controller: str = "none",
+    vehicle: str = "seed_car",
+    *,
+    config: Optional[Dict[str, Any]] = None,
+    speed_kmh: Optional[float] = None,
+    mu: Optional[float] = None,
+    split_mu: Optional[Tuple[float, float]] = None,
+    mirrored: bool = False,
+    duration_s: Optional[float] = None,
+    sensors: str = "production",
+    seed: int = 0,
+) -> Dict[str, Any]: ...
 
 class EpisodeBatch:
     def __init__(

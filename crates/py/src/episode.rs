@@ -9,7 +9,7 @@ use pyo3::types::PyDict;
 use std::sync::Arc;
 use yawlab_maneuvers::ManeuverOptions;
 use yawlab_sim::{
-    ActuatorCommand, ControllerTelemetry, Ending, Maneuver, RunSettings, SensorModel,
+    ActuatorCommand, ControllerTelemetry, Ending, Maneuver, Metric, RunSettings, SensorModel,
 };
 use yawlab_vehicle::bicycle::SingleTrack;
 
@@ -76,7 +76,7 @@ pub struct Episode {
     inner: AgentEpisode,
 }
 
-fn ending_name(e: Ending) -> &'static str {
+pub(crate) fn ending_name(e: Ending) -> &'static str {
     match e {
         Ending::Completed => "completed",
         Ending::Spun => "spun",
@@ -87,7 +87,11 @@ fn ending_name(e: Ending) -> &'static str {
 
 impl AgentEpisode {
     /// Start the episode `spec` describes with `vehicle`.
-    pub(crate) fn new(vehicle: Arc<Vehicle>, spec: &EpisodeSpec) -> PyResult<Self> {
+    /// The maneuver and run settings `spec` describes (checked), for `vehicle`.
+    pub(crate) fn maneuver_and_settings(
+        vehicle: &Vehicle,
+        spec: &EpisodeSpec,
+    ) -> PyResult<(Box<dyn Maneuver>, RunSettings)> {
         let positive = |name: &str, v: Option<f64>| match v {
             Some(x) if !(x.is_finite() && x > 0.0) => Err(PyValueError::new_err(format!(
                 "{name} must be a finite number > 0, not {x}"
@@ -127,13 +131,22 @@ impl AgentEpisode {
                 yawlab_maneuvers::names().join(", ")
             )));
         };
-        let driven = p.powertrain.driven.wheels();
-        let t = p.powertrain.max_wheel_torque_nm;
-        let (bf, br) = (p.brakes.max_torque_front_nm, p.brakes.max_torque_rear_nm);
         let settings = RunSettings {
             sensors: sensor_model,
             ..RunSettings::default()
         };
+        let _ = ideal;
+        Ok((m, settings))
+    }
+
+    /// Start the episode `spec` describes with `vehicle`.
+    pub(crate) fn new(vehicle: Arc<Vehicle>, spec: &EpisodeSpec) -> PyResult<Self> {
+        let (m, settings) = Self::maneuver_and_settings(&vehicle, spec)?;
+        let ideal = matches!(settings.sensors, SensorModel::Ideal);
+        let p = vehicle.params();
+        let driven = p.powertrain.driven.wheels();
+        let t = p.powertrain.max_wheel_torque_nm;
+        let (bf, br) = (p.brakes.max_torque_front_nm, p.brakes.max_torque_rear_nm);
         let road_mu = match spec.split_mu {
             Some((l, r)) => l.min(r),
             None => spec.mu.unwrap_or(1.0),
@@ -229,17 +242,25 @@ impl AgentEpisode {
             .report()
             .metrics
             .into_iter()
-            .map(|m| {
-                let d = PyDict::new(py);
-                d.set_item("name", m.name)?;
-                d.set_item("value", m.value)?;
-                d.set_item("unit", m.unit)?;
-                d.set_item("criterion", m.criterion)?;
-                d.set_item("passed", m.pass)?;
-                Ok(d)
-            })
+            .map(|m| metric_dict(py, &m))
             .collect()
     }
+
+    /// The trace so far.
+    pub(crate) fn trace(&self) -> &yawlab_sim::Trace {
+        self.inner.trace()
+    }
+}
+
+/// A metric as a dict: name, value, unit, criterion (or None), passed (or None).
+pub(crate) fn metric_dict<'py>(py: Python<'py>, m: &Metric) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("name", &m.name)?;
+    d.set_item("value", m.value)?;
+    d.set_item("unit", &m.unit)?;
+    d.set_item("criterion", &m.criterion)?;
+    d.set_item("passed", m.pass)?;
+    Ok(d)
 }
 
 #[pymethods]
@@ -354,6 +375,12 @@ impl Episode {
     /// criterion (or None) and passed (or None).
     fn report<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
         self.inner.report(py)
+    }
+
+    /// The trace so far: a dict of channel name -> float64 array (new arrays), one value per
+    /// plant step.
+    fn trace<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        crate::run::trace_dict(py, self.inner.trace())
     }
 }
 

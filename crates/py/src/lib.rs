@@ -5,6 +5,7 @@
 mod batch;
 mod episode;
 mod errors;
+mod run;
 mod tire;
 
 use pyo3::prelude::*;
@@ -16,6 +17,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<tire::Tire>()?;
     m.add_class::<episode::Episode>()?;
     m.add_class::<batch::EpisodeBatch>()?;
+    m.add_function(wrap_pyfunction!(run::run_maneuver, m)?)?;
     m.add("OBSERVATION", episode::OBSERVATION.to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
