@@ -88,3 +88,25 @@ def test_bad_actions_are_refused():
         gym.make("yawlab/YawControl-v0", vehicle="no_such_car")
     with pytest.raises(ValueError, match="unknown maneuver"):
         gym.make("yawlab/YawControl-v0", maneuvers=["no_such_maneuver"])
+
+
+def test_rgb_array_rendering_shows_the_car_and_the_course():
+    env = gym.make("yawlab/YawControl-v0", render_mode="rgb_array")
+    check_env(env.unwrapped)
+    env.reset(seed=0, options={"maneuver": "lane_change", "speed_kmh": 80.0, "mu": 1.0})
+    for _ in range(250):  # 2.5 s: in the course, between the cones
+        env.step(np.zeros(4, np.float32))
+    img = env.render()
+    assert img.shape == (320, 480, 3) and img.dtype == np.uint8
+    from yawlab.render import CAR, CONE
+
+    car = np.all(img == CAR, axis=-1)
+    cones = np.all(img == CONE, axis=-1)
+    # The car at the centre (a seed car of about 4 m x 1.8 m at 0.08 m per pixel).
+    assert car[160, 240] and 600 < car.sum() < 1400, car.sum()
+    assert cones.sum() > 20
+    plain = gym.make("yawlab/YawControl-v0")
+    plain.reset(seed=0)
+    assert plain.render() is None
+    with pytest.raises(ValueError, match="render_mode"):
+        yawlab.envs.YawControlEnv(render_mode="human")

@@ -18,6 +18,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from . import _core
+from .render import top_down
 
 #: Gravity, m/s^2 (the sideslip bound's g).
 GRAVITY_MPS2 = 9.80665
@@ -92,7 +93,7 @@ class YawControlEnv(gym.Env):
     ``info["ending"]`` how it ended.
     """
 
-    metadata: Dict[str, Any] = {"render_modes": []}
+    metadata: Dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 25}
 
     def __init__(
         self,
@@ -102,7 +103,11 @@ class YawControlEnv(gym.Env):
         mu: Tuple[float, float] = (0.5, 1.0),
         sensors: str = "production",
         control_rate_hz: float = 100.0,
+        render_mode: Optional[str] = None,
     ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
+        self.render_mode = render_mode
         if not maneuvers:
             raise ValueError("maneuvers must name at least one maneuver")
         _check_ranges(speed_kmh, mu)
@@ -136,6 +141,15 @@ class YawControlEnv(gym.Env):
         assert self._episode is not None
         obs = self._episode.observation().astype(np.float32)
         return np.clip(obs, _OBS_LOW, _OBS_HIGH)
+
+    def render(self) -> Optional[np.ndarray]:
+        """With ``render_mode="rgb_array"``: a top-down picture of the car on its course,
+        a (320, 480, 3) uint8 array centred on the car (see :func:`yawlab.render.top_down`)."""
+        if self.render_mode != "rgb_array" or self._episode is None:
+            return None
+        truth = self._episode.truth()
+        pose = (truth["x_m"], truth["y_m"], truth["yaw_rad"])
+        return top_down(self._episode.course(), pose)
 
     def reset(
         self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None

@@ -49,6 +49,8 @@ pub(crate) struct AgentEpisode {
     /// The road friction the yaw-rate reference is limited by.
     mu: f64,
     ideal: bool,
+    /// Body length and width, m.
+    vehicle_geometry: (f64, f64),
 }
 
 /// How an episode is set up (see [`Episode`]'s constructor).
@@ -158,6 +160,7 @@ impl AgentEpisode {
             drive_max_nm: driven.map(|d| if d { t } else { 0.0 }),
             mu: road_mu,
             ideal,
+            vehicle_geometry: (p.geometry.body_length_m, p.geometry.body_width_m),
             inner: yawlab_sim::Episode::new(vehicle, m, spec.control_rate_hz, settings),
         })
     }
@@ -375,6 +378,22 @@ impl Episode {
     /// criterion (or None) and passed (or None).
     fn report<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
         self.inner.report(py)
+    }
+
+    /// What is laid out on the ground and the car's size, for drawing: a dict of `cones`
+    /// (list of (x, y), m), `boundaries` (list of polylines of (x, y)), `path` (list of (x,
+    /// y), or None), `body_length_m`, `body_width_m`.
+    fn course<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let c = self.inner.inner.course();
+        let d = PyDict::new(py);
+        let cones: Vec<(f64, f64)> = c.cones.iter().map(|k| (k.x_m, k.y_m)).collect();
+        d.set_item("cones", cones)?;
+        d.set_item("boundaries", c.boundaries.clone())?;
+        d.set_item("path", c.path.as_ref().map(|p| p.points().to_vec()))?;
+        let g = &self.inner.vehicle_geometry;
+        d.set_item("body_length_m", g.0)?;
+        d.set_item("body_width_m", g.1)?;
+        Ok(d)
     }
 
     /// The trace so far: a dict of channel name -> float64 array (new arrays), one value per

@@ -191,6 +191,11 @@ impl<V: Borrow<Vehicle>, M: ManeuverRef> Episode<V, M> {
         (&self.state, &self.outputs)
     }
 
+    /// What is laid out on the ground.
+    pub fn course(&self) -> &Course {
+        &self.course
+    }
+
     /// The trace so far.
     pub fn trace(&self) -> &Trace {
         &self.trace
