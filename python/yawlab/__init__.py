@@ -4,6 +4,7 @@
   evaluated over numpy arrays with broadcasting.
 - ``gymnasium.make("yawlab/YawControl-v0")`` (:class:`yawlab.envs.YawControlEnv`): keep a
   car a driver steers through a maneuver on its yaw-rate reference with per-wheel torques.
+- :class:`Vehicle`: the presets and TOML vehicle files, their parameters and tires.
 - :func:`run_maneuver`: a whole catalogue maneuver with a Rust controller by name or a
   Python policy; its metrics and trace.
 - :class:`YawlabError` and its subclasses :class:`TireFileError`,
@@ -19,9 +20,11 @@ import gymnasium
 from ._core import TireFileError, VehicleFileError, YawlabError, __version__
 from .run import run_maneuver
 from .tire import Tire
+from .vehicle import Vehicle
 
 __all__ = [
     "Tire",
+    "Vehicle",
     "TireFileError",
     "VehicleFileError",
     "YawlabError",

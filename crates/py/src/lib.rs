@@ -7,6 +7,7 @@ mod episode;
 mod errors;
 mod run;
 mod tire;
+mod vehicle;
 
 use pyo3::prelude::*;
 
@@ -15,6 +16,7 @@ use pyo3::prelude::*;
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     m.add_class::<tire::Tire>()?;
+    m.add_class::<vehicle::Vehicle>()?;
     m.add_class::<episode::Episode>()?;
     m.add_class::<batch::EpisodeBatch>()?;
     m.add_function(wrap_pyfunction!(run::run_maneuver, m)?)?;

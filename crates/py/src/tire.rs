@@ -19,6 +19,13 @@ pub struct Tire {
 /// Names of the inputs of [`Tire::evaluate_arrays`], in order.
 const INPUTS: [&str; 6] = ["fz", "kappa", "alpha", "gamma", "vx", "mu"];
 
+impl Tire {
+    /// A model as a Python object.
+    pub(crate) fn wrap(inner: yawlab_tire::Tire) -> Self {
+        Self { inner }
+    }
+}
+
 #[pymethods]
 impl Tire {
     /// Read a property file. Raises `TireFileError` naming the file, line, key and value of
