@@ -110,3 +110,24 @@ def test_rgb_array_rendering_shows_the_car_and_the_course():
     assert plain.render() is None
     with pytest.raises(ValueError, match="render_mode"):
         yawlab.envs.YawControlEnv(render_mode="human")
+
+
+def test_the_observed_sideslip_is_the_controllers_estimate():
+    # Production sensors: the estimate, close to the truth through a sine with dwell that
+    # takes the seed car to 6 deg of sideslip; ideal sensors: the truth itself.
+    from yawlab import _core
+
+    for sensors in ("production", "ideal"):
+        episode = _core.Episode("sine_with_dwell", speed_kmh=80.0, mu=1.0, sensors=sensors)
+        observed, true = [], []
+        while not episode.done:
+            observed.append(episode.observation()[10])
+            true.append(episode.truth()["sideslip_rad"])
+            episode.step(np.zeros(4))
+        observed, true = np.array(observed), np.array(true)
+        assert np.degrees(np.abs(true).max()) > 5.0
+        rms = np.degrees(np.sqrt(np.mean((observed - true) ** 2)))
+        if sensors == "ideal":
+            assert rms == 0.0
+        else:
+            assert 0.0 < rms < 0.6, rms

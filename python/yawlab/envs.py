@@ -73,8 +73,10 @@ class YawControlEnv(gym.Env):
 
     Observation (float32, 11): speed (m/s), yaw rate (rad/s), the single-track yaw-rate
     reference (rad/s), a_x, a_y (m/s^2), steering-wheel angle (rad), the four wheel speeds
-    (rad/s), and the true sideslip (rad) with ``sensors="ideal"`` (0 with production sensors,
-    which are noisy, biased and quantised, seeded from the episode's seed).
+    (rad/s), and the sideslip (rad): the true one with ``sensors="ideal"``, else the estimate
+    of yawlab's controllers (a kinematic integration of a_y - r v_x blended with the
+    single-track model's) from the production sensors, which are noisy, biased and quantised,
+    seeded from the episode's seed.
 
     Action (float32, 4, in [-1, 1]): per wheel FL, FR, RL, RR, a negative value brakes that
     wheel with that share of its brake's largest torque, a positive one drives it with that

@@ -7,6 +7,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::Arc;
+use yawlab_controllers::car::Car;
+use yawlab_controllers::estimator::Estimator;
 use yawlab_maneuvers::ManeuverOptions;
 use yawlab_sim::{
     ActuatorCommand, ControllerTelemetry, Ending, Maneuver, Metric, RunSettings, SensorModel,
@@ -51,6 +53,10 @@ pub(crate) struct AgentEpisode {
     ideal: bool,
     /// Body length and width, m.
     vehicle_geometry: (f64, f64),
+    /// The controllers' sideslip estimator (production sensors), updated at every control
+    /// instant, and its last sideslip, rad.
+    estimator: Option<Estimator>,
+    sideslip_estimate_rad: f64,
 }
 
 /// How an episode is set up (see [`Episode`]'s constructor).
@@ -153,7 +159,8 @@ impl AgentEpisode {
             Some((l, r)) => l.min(r),
             None => spec.mu.unwrap_or(1.0),
         };
-        Ok(Self {
+        let estimator = (!ideal).then(|| Estimator::new(&Car::of(&vehicle), road_mu, false));
+        let mut episode = Self {
             single_track: SingleTrack::from_vehicle(&vehicle),
             steering_ratio: p.steering.ratio,
             brake_max_nm: [bf, bf, br, br],
@@ -161,8 +168,19 @@ impl AgentEpisode {
             mu: road_mu,
             ideal,
             vehicle_geometry: (p.geometry.body_length_m, p.geometry.body_width_m),
+            estimator,
+            sideslip_estimate_rad: 0.0,
             inner: yawlab_sim::Episode::new(vehicle, m, spec.control_rate_hz, settings),
-        })
+        };
+        episode.estimate();
+        Ok(episode)
+    }
+
+    /// Update the sideslip estimate with the reading of this control instant.
+    fn estimate(&mut self) {
+        if let Some(e) = self.estimator.as_mut() {
+            self.sideslip_estimate_rad = e.update(&self.inner.observation().reading).sideslip_rad;
+        }
     }
 
     /// The observation (see [`Episode::observation`]).
@@ -187,7 +205,7 @@ impl AgentEpisode {
             w[1],
             w[2],
             w[3],
-            r.true_sideslip_rad.unwrap_or(0.0),
+            r.true_sideslip_rad.unwrap_or(self.sideslip_estimate_rad),
         ]
     }
 
@@ -225,6 +243,7 @@ impl AgentEpisode {
             }
         }
         self.inner.step(command, ControllerTelemetry::default());
+        self.estimate();
     }
 
     pub(crate) fn ending(&self) -> Option<&'static str> {
@@ -311,7 +330,8 @@ impl Episode {
     /// `OBSERVATION`: speed (m/s), yaw rate (rad/s), the single-track model's yaw-rate
     /// reference for the driver's steering at this speed, limited by the road's friction
     /// (rad/s), a_x, a_y (m/s^2), steering-wheel angle (rad), the four wheel speeds (rad/s),
-    /// and the true sideslip (rad) with ideal sensors (0 with production ones).
+    /// and the sideslip (rad): the true one with ideal sensors, else the controllers'
+    /// estimate (a kinematic integration blended with the single-track model's).
     fn observation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_vec(py, self.inner.observation().to_vec())
     }
