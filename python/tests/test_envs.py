@@ -49,12 +49,32 @@ def test_same_seed_same_episode():
 
 def test_reset_options_fix_the_episode():
     env = gym.make("yawlab/YawControl-v0")
-    _, info = env.reset(seed=3, options={"maneuver": "sine_with_dwell", "speed_kmh": 80.0, "mu": 0.9})
-    assert info == {"maneuver": "sine_with_dwell", "speed_kmh": 80.0, "mu": 0.9}
+    fixed = {"maneuver": "sine_with_dwell", "speed_kmh": 80.0, "mu": 0.9, "amplitude_factor": 3.0}
+    _, info = env.reset(seed=3, options=fixed)
+    assert info == fixed
     obs, *_ = env.step(np.zeros(4, np.float32))
     assert obs[0] == pytest.approx(80.0 / 3.6, rel=0.02)
     with pytest.raises(ValueError, match="unknown reset options"):
         env.reset(options={"amplitude": 2.0})
+
+
+def test_a_larger_sine_with_dwell_amplitude_turns_the_car_harder():
+    env = gym.make("yawlab/YawControl-v0")
+    peaks = []
+    for amplitude in (1.5, 3.0, 6.0):
+        env.reset(
+            seed=0,
+            options={"maneuver": "sine_with_dwell", "speed_kmh": 80.0, "mu": 1.0,
+                     "amplitude_factor": amplitude},
+        )
+        peak = 0.0
+        for _ in range(300):
+            obs, *_ = env.step(np.zeros(4, np.float32))
+            peak = max(peak, abs(float(obs[1])))
+        peaks.append(peak)
+    assert peaks[0] < peaks[1] < peaks[2], peaks
+    with pytest.raises(ValueError, match="amplitude_factor"):
+        env.reset(options={"maneuver": "lane_change", "amplitude_factor": 2.0})
 
 
 def test_an_episode_ends_with_the_maneuvers_metrics():

@@ -56,8 +56,57 @@ def _reward(
     return reward - np.where(terminated, COST_LIMIT * np.maximum(0.0, time_left), 0.0)
 
 
-def _check_ranges(speed_kmh: Tuple[float, float], mu: Tuple[float, float]) -> None:
-    for name, (lo, hi) in (("speed_kmh", speed_kmh), ("mu", mu)):
+#: What ``reset(options=...)`` may fix.
+_RESET_OPTIONS = ("maneuver", "speed_kmh", "mu", "amplitude_factor")
+
+
+def _draw(
+    rng: np.random.Generator,
+    maneuvers: Sequence[str],
+    speed_kmh: Tuple[float, float],
+    mu: Tuple[float, float],
+    amplitude_factor: Tuple[float, float],
+    fixed: Dict[str, Any],
+) -> Dict[str, Any]:
+    """One episode's maneuver, speed (km/h), road friction, sine-with-dwell amplitude factor
+    (None for other maneuvers) and sensor seed: drawn from ``rng`` unless ``fixed`` has them."""
+    maneuver = fixed.get("maneuver") or maneuvers[int(rng.integers(len(maneuvers)))]
+    speed = fixed.get("speed_kmh")
+    speed = float(rng.uniform(*speed_kmh)) if speed is None else float(speed)
+    friction = fixed.get("mu")
+    friction = float(rng.uniform(*mu)) if friction is None else float(friction)
+    amplitude = None
+    if maneuver != "sine_with_dwell" and "amplitude_factor" in fixed:
+        raise ValueError(f"amplitude_factor is the sine with dwell's; {maneuver!r} takes none")
+    if maneuver == "sine_with_dwell":
+        amplitude = fixed.get("amplitude_factor")
+        amplitude = (
+            float(rng.uniform(*amplitude_factor)) if amplitude is None else float(amplitude)
+        )
+    return {
+        "maneuver": maneuver,
+        "speed_kmh": speed,
+        "mu": friction,
+        "amplitude_factor": amplitude,
+        "seed": int(rng.integers(2**63 - 1)),
+    }
+
+
+def _fixed_options(options: Optional[Dict[str, Any]]) -> Dict[str, Any]:
+    options = dict(options or {})
+    fixed = {k: options.pop(k) for k in _RESET_OPTIONS if k in options}
+    if options:
+        raise ValueError(f"unknown reset options: {sorted(options)}; the options are {_RESET_OPTIONS}")
+    return fixed
+
+
+def _check_ranges(
+    speed_kmh: Tuple[float, float],
+    mu: Tuple[float, float],
+    amplitude_factor: Tuple[float, float] = (1.0, 1.0),
+) -> None:
+    ranges = (("speed_kmh", speed_kmh), ("mu", mu), ("amplitude_factor", amplitude_factor))
+    for name, (lo, hi) in ranges:
         if not (0 < lo <= hi and math.isfinite(hi)):
             raise ValueError(f"{name} must be (low, high) with 0 < low <= high, not {(lo, hi)}")
 
@@ -66,10 +115,11 @@ class YawControlEnv(gym.Env):
     """Keep a car that a driver steers through a maneuver on its yaw-rate reference.
 
     Each episode runs one maneuver from ``maneuvers`` (drawn uniformly; default the ISO 3888-1
-    lane change and the FMVSS 126 sine with dwell's single run) at a speed drawn from
-    ``speed_kmh`` (low, high) on a road whose friction is drawn from ``mu`` (low, high), with
-    ``vehicle`` (a preset name or a TOML file). ``reset(options=...)`` fixes any of
-    ``maneuver``, ``speed_kmh``, ``mu`` for that episode.
+    lane change and the FMVSS 126 sine with dwell's single run, its amplitude drawn from
+    ``amplitude_factor`` (low, high) times its A, the standard's 1.5 to 6.5) at a speed drawn
+    from ``speed_kmh`` (low, high) on a road whose friction is drawn from ``mu`` (low, high),
+    with ``vehicle`` (a preset name or a TOML file). ``reset(options=...)`` fixes any of
+    ``maneuver``, ``speed_kmh``, ``mu``, ``amplitude_factor`` for that episode.
 
     Observation (float32, 11): speed (m/s), yaw rate (rad/s), the single-track yaw-rate
     reference (rad/s), a_x, a_y (m/s^2), steering-wheel angle (rad), the four wheel speeds
@@ -106,17 +156,19 @@ class YawControlEnv(gym.Env):
         sensors: str = "production",
         control_rate_hz: float = 100.0,
         render_mode: Optional[str] = None,
+        amplitude_factor: Tuple[float, float] = (1.5, 6.5),
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
         self.render_mode = render_mode
         if not maneuvers:
             raise ValueError("maneuvers must name at least one maneuver")
-        _check_ranges(speed_kmh, mu)
+        _check_ranges(speed_kmh, mu, amplitude_factor)
         self.vehicle = vehicle
         self.maneuvers = tuple(maneuvers)
         self.speed_kmh = (float(speed_kmh[0]), float(speed_kmh[1]))
         self.mu = (float(mu[0]), float(mu[1]))
+        self.amplitude_factor = (float(amplitude_factor[0]), float(amplitude_factor[1]))
         self.sensors = sensors
         self.control_rate_hz = float(control_rate_hz)
         self.dt = 1.0 / self.control_rate_hz
@@ -127,7 +179,14 @@ class YawControlEnv(gym.Env):
         # Built once: the arguments are checked (and a bad vehicle or maneuver refused) here.
         self._start(self.maneuvers[0], self.speed_kmh[0], self.mu[0], 0)
 
-    def _start(self, maneuver: str, speed_kmh: float, mu: float, seed: int) -> None:
+    def _start(
+        self,
+        maneuver: str,
+        speed_kmh: float,
+        mu: float,
+        seed: int,
+        amplitude_factor: Optional[float] = None,
+    ) -> None:
         self._episode = _core.Episode(
             maneuver,
             self.vehicle,
@@ -136,6 +195,7 @@ class YawControlEnv(gym.Env):
             sensors=self.sensors,
             seed=seed,
             control_rate_hz=self.control_rate_hz,
+            amplitude_factor=amplitude_factor,
         )
         self._mu = mu
 
@@ -157,19 +217,15 @@ class YawControlEnv(gym.Env):
         self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
     ) -> Tuple[np.ndarray, Dict[str, Any]]:
         super().reset(seed=seed)
-        options = dict(options or {})
-        rng = self.np_random
-        maneuver = options.pop("maneuver", None) or self.maneuvers[
-            int(rng.integers(len(self.maneuvers)))
-        ]
-        speed = options.pop("speed_kmh", None)
-        speed = float(rng.uniform(*self.speed_kmh)) if speed is None else float(speed)
-        mu = options.pop("mu", None)
-        mu = float(rng.uniform(*self.mu)) if mu is None else float(mu)
-        if options:
-            raise ValueError(f"unknown reset options: {sorted(options)}")
-        self._start(maneuver, speed, mu, int(rng.integers(2**63 - 1)))
-        return self._observation(), {"maneuver": maneuver, "speed_kmh": speed, "mu": mu}
+        fixed = _fixed_options(options)
+        d = _draw(
+            self.np_random, self.maneuvers, self.speed_kmh, self.mu, self.amplitude_factor, fixed
+        )
+        self._start(d["maneuver"], d["speed_kmh"], d["mu"], d["seed"], d["amplitude_factor"])
+        info = {k: d[k] for k in ("maneuver", "speed_kmh", "mu")}
+        if d["amplitude_factor"] is not None:
+            info["amplitude_factor"] = d["amplitude_factor"]
+        return self._observation(), info
 
     def step(self, action: Any) -> Tuple[np.ndarray, float, bool, bool, Dict[str, Any]]:
         if self._episode is None:
@@ -231,16 +287,18 @@ class YawControlVectorEnv(VectorEnv):
         sensors: str = "production",
         control_rate_hz: float = 100.0,
         threads: int = 0,
+        amplitude_factor: Tuple[float, float] = (1.5, 6.5),
     ) -> None:
         if num_envs < 1:
             raise ValueError(f"num_envs must be at least 1, not {num_envs}")
         if not maneuvers:
             raise ValueError("maneuvers must name at least one maneuver")
-        _check_ranges(speed_kmh, mu)
+        _check_ranges(speed_kmh, mu, amplitude_factor)
         self.num_envs = int(num_envs)
         self.maneuvers = tuple(maneuvers)
         self.speed_kmh = (float(speed_kmh[0]), float(speed_kmh[1]))
         self.mu = (float(mu[0]), float(mu[1]))
+        self.amplitude_factor = (float(amplitude_factor[0]), float(amplitude_factor[1]))
         self.dt = 1.0 / float(control_rate_hz)
         self.single_observation_space = spaces.Box(_OBS_LOW, _OBS_HIGH, dtype=np.float32)
         self.single_action_space = spaces.Box(-1.0, 1.0, shape=(4,), dtype=np.float32)
@@ -261,15 +319,18 @@ class YawControlVectorEnv(VectorEnv):
             self._batch.reset(0, name, self.speed_kmh[0], self.mu[0], 0)
 
     def _reset_one(self, i: int) -> None:
-        rng = self.np_random
-        fixed = self._fixed
-        maneuver = fixed.get("maneuver") or self.maneuvers[int(rng.integers(len(self.maneuvers)))]
-        speed = fixed.get("speed_kmh")
-        speed = float(rng.uniform(*self.speed_kmh)) if speed is None else float(speed)
-        mu = fixed.get("mu")
-        mu = float(rng.uniform(*self.mu)) if mu is None else float(mu)
-        self._batch.reset(i, maneuver, speed, mu, int(rng.integers(2**63 - 1)))
-        self._mu[i] = mu
+        d = _draw(
+            self.np_random,
+            self.maneuvers,
+            self.speed_kmh,
+            self.mu,
+            self.amplitude_factor,
+            self._fixed,
+        )
+        self._batch.reset(
+            i, d["maneuver"], d["speed_kmh"], d["mu"], d["seed"], d["amplitude_factor"]
+        )
+        self._mu[i] = d["mu"]
 
     def _observations(self, state: Dict[str, Any]) -> np.ndarray:
         return np.clip(state["observation"].astype(np.float32), _OBS_LOW, _OBS_HIGH)
@@ -278,11 +339,7 @@ class YawControlVectorEnv(VectorEnv):
         self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
     ) -> Tuple[np.ndarray, Dict[str, Any]]:
         super().reset(seed=seed)
-        options = dict(options or {})
-        fixed = {k: options.pop(k) for k in ("maneuver", "speed_kmh", "mu") if k in options}
-        if options:
-            raise ValueError(f"unknown reset options: {sorted(options)}")
-        self._fixed = fixed
+        self._fixed = _fixed_options(options)
         for i in range(self.num_envs):
             self._reset_one(i)
         self._autoreset[:] = False

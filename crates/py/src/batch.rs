@@ -61,7 +61,8 @@ impl EpisodeBatch {
     }
 
     /// (Re)start slot `i` with `maneuver` at `speed_kmh` on a road of friction `mu`, its
-    /// sensors seeded by `seed`.
+    /// sensors seeded by `seed` (and the sine with dwell's `amplitude_factor`).
+    #[pyo3(signature = (i, maneuver, speed_kmh, mu, seed, amplitude_factor = None))]
     fn reset(
         &mut self,
         i: usize,
@@ -69,6 +70,7 @@ impl EpisodeBatch {
         speed_kmh: f64,
         mu: f64,
         seed: u64,
+        amplitude_factor: Option<f64>,
     ) -> PyResult<()> {
         let n = self.episodes.len();
         let slot = self
@@ -85,6 +87,7 @@ impl EpisodeBatch {
             sensors: self.sensors.clone(),
             seed,
             control_rate_hz: self.control_rate_hz,
+            amplitude_factor,
         };
         *slot = Some(AgentEpisode::new(self.vehicle.clone(), &spec)?);
         Ok(())

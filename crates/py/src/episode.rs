@@ -9,6 +9,7 @@ use pyo3::types::PyDict;
 use std::sync::Arc;
 use yawlab_controllers::car::Car;
 use yawlab_controllers::estimator::Estimator;
+use yawlab_maneuvers::sine_with_dwell::SineWithDwell;
 use yawlab_maneuvers::ManeuverOptions;
 use yawlab_sim::{
     ActuatorCommand, ControllerTelemetry, Ending, Maneuver, Metric, RunSettings, SensorModel,
@@ -71,6 +72,8 @@ pub(crate) struct EpisodeSpec {
     pub sensors: String,
     pub seed: u64,
     pub control_rate_hz: f64,
+    /// The sine with dwell's amplitude, times its A (FMVSS 126: 1.5 to 6.5); `None`: 6.5.
+    pub amplitude_factor: Option<f64>,
 }
 
 /// A catalogue maneuver in progress, stepped by an agent's per-wheel torque changes.
@@ -110,6 +113,7 @@ impl AgentEpisode {
         positive("mu", spec.mu)?;
         positive("duration_s", spec.duration_s)?;
         positive("control_rate_hz", Some(spec.control_rate_hz))?;
+        positive("amplitude_factor", spec.amplitude_factor)?;
         if let Some((l, r)) = spec.split_mu {
             positive("split_mu[0]", Some(l))?;
             positive("split_mu[1]", Some(r))?;
@@ -132,12 +136,24 @@ impl AgentEpisode {
             duration_s: spec.duration_s,
             body_width_m: Some(p.geometry.body_width_m),
         };
-        let Some(m) = yawlab_maneuvers::build(&spec.maneuver, &options) else {
-            return Err(PyValueError::new_err(format!(
-                "unknown maneuver {:?}; the maneuvers are {}",
-                spec.maneuver,
-                yawlab_maneuvers::names().join(", ")
-            )));
+        let m: Box<dyn Maneuver> = match (spec.maneuver.as_str(), spec.amplitude_factor) {
+            ("sine_with_dwell", Some(amplitude_factor)) => {
+                let mut swd = SineWithDwell::new(&options);
+                swd.amplitude_factor = amplitude_factor;
+                Box::new(swd)
+            }
+            (_, Some(_)) => {
+                return Err(PyValueError::new_err(format!(
+                    "amplitude_factor is the sine with dwell's; {:?} takes none",
+                    spec.maneuver
+                )))
+            }
+            (name, None) => yawlab_maneuvers::build(name, &options).ok_or_else(|| {
+                PyValueError::new_err(format!(
+                    "unknown maneuver {name:?}; the maneuvers are {}",
+                    yawlab_maneuvers::names().join(", ")
+                ))
+            })?,
         };
         let settings = RunSettings {
             sensors: sensor_model,
@@ -291,11 +307,13 @@ impl Episode {
     /// vehicle preset or TOML file `vehicle`, entry speed `speed_kmh` (the standard's when
     /// None), road friction `mu` or `split_mu` (left, right), the mirror image, a duration
     /// (s), `sensors` "production" (noisy, seeded by `seed`) or "ideal" (true signals and the
-    /// true sideslip), and the agent's rate `control_rate_hz`.
+    /// true sideslip), the agent's rate `control_rate_hz`, and for the sine with dwell its
+    /// amplitude as a multiple of its A (`amplitude_factor`, FMVSS 126: 1.5 to 6.5; 6.5
+    /// when None).
     #[new]
     #[pyo3(signature = (maneuver, vehicle = "seed_car", *, speed_kmh = None, mu = None,
         split_mu = None, mirrored = false, duration_s = None, sensors = "production", seed = 0,
-        control_rate_hz = 100.0))]
+        control_rate_hz = 100.0, amplitude_factor = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         maneuver: &str,
@@ -308,6 +326,7 @@ impl Episode {
         sensors: &str,
         seed: u64,
         control_rate_hz: f64,
+        amplitude_factor: Option<f64>,
     ) -> PyResult<Self> {
         let car = load_vehicle(vehicle)?;
         let spec = EpisodeSpec {
@@ -320,6 +339,7 @@ impl Episode {
             sensors: sensors.to_string(),
             seed,
             control_rate_hz,
+            amplitude_factor,
         };
         Ok(Self {
             inner: AgentEpisode::new(Arc::new(car), &spec)?,

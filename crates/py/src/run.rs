@@ -87,6 +87,7 @@ pub(crate) fn run_maneuver<'py>(
         sensors: sensors.to_string(),
         seed,
         control_rate_hz: ctrl.rate_hz(),
+        amplitude_factor: None,
     };
     // The same checks and maneuver as an episode's.
     let (m, settings) = AgentEpisode::maneuver_and_settings(&car, &spec)?;
