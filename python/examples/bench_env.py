@@ -1,8 +1,8 @@
 """Steps per second of yawlab/YawControl-v0, measured in one run (a benchmark, not a test).
 
 - the Rust loop alone: `_core.EpisodeBatch.step` on N episodes without reading any state back
-  (one Python call per N env-steps; 10 plant steps each at the default 100 Hz, every step
-  recorded in each episode's trace);
+  (one Python call per N env-steps; 10 plant steps each at the default 100 Hz, the trace
+  recorded once per control step, as the environments record it);
 - the single env through Python and Gymnasium (`gymnasium.make`, one step per call);
 - the vector env (`gymnasium.make_vec`) at N = 1, 16, 64, 256.
 
@@ -70,15 +70,18 @@ def vector_env(n: int) -> float:
 
 
 def main() -> None:
-    print(f"{'what':<34} {'env-steps/s':>12}")
-    rows = [("Rust loop, N = 64", rust_loop(64)), ("Rust loop, N = 256", rust_loop(256))]
-    rows.append(("single env through Gymnasium", single_env()))
-    for n in (1, 16, 64, 256):
-        rows.append((f"vector env, N = {n}", vector_env(n)))
-    for what, r in rows:
+    measures = [
+        ("Rust loop, N = 64", lambda: rust_loop(64)),
+        ("Rust loop, N = 256", lambda: rust_loop(256)),
+        ("single env through Gymnasium", single_env),
+    ] + [(f"vector env, N = {n}", (lambda n=n: vector_env(n))) for n in (1, 16, 64, 256)]
+    # Three rounds, interleaved, and the median of each (this machine's runs vary by 10-30 %).
+    rounds = [[m() for _, m in measures] for _ in range(3)]
+    medians = [float(np.median([r[i] for r in rounds])) for i in range(len(measures))]
+    print(f"{'what':<34} {'env-steps/s':>12}  (median of 3)")
+    for (what, _), r in zip(measures, medians):
         print(f"{what:<34} {r:>12.0f}")
-    rust64 = rows[0][1]
-    vec64 = dict(rows)["vector env, N = 64"]
+    rust64, vec64 = medians[0], medians[5]
     print(f"Python overhead of the vector env at N = 64: {100 * (rust64 / vec64 - 1):.0f} %")
 
 

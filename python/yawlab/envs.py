@@ -196,6 +196,8 @@ class YawControlEnv(gym.Env):
             seed=seed,
             control_rate_hz=self.control_rate_hz,
             amplitude_factor=amplitude_factor,
+            # The trace (for the metrics at the end) once per control step.
+            record_every=0,
         )
         self._mu = mu
 

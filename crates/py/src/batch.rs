@@ -20,6 +20,7 @@ pub struct EpisodeBatch {
     vehicle: Arc<Vehicle>,
     sensors: String,
     control_rate_hz: f64,
+    record_every: usize,
     episodes: Vec<Option<AgentEpisode>>,
     pool: rayon::ThreadPool,
 }
@@ -28,16 +29,18 @@ pub struct EpisodeBatch {
 impl EpisodeBatch {
     /// `n` episode slots for the vehicle preset or TOML file `vehicle`, with `sensors`
     /// ("production" or "ideal") at `control_rate_hz`, stepped by `threads` threads (0: one
-    /// per core).
+    /// per core), each episode's trace recording every `record_every`-th plant step (0, the
+    /// default: once per control period).
     #[new]
     #[pyo3(signature = (n, vehicle = "seed_car", *, sensors = "production",
-        control_rate_hz = 100.0, threads = 0))]
+        control_rate_hz = 100.0, threads = 0, record_every = 0))]
     fn new(
         n: usize,
         vehicle: &str,
         sensors: &str,
         control_rate_hz: f64,
         threads: usize,
+        record_every: usize,
     ) -> PyResult<Self> {
         if n == 0 {
             return Err(PyValueError::new_err("n must be at least 1"));
@@ -50,6 +53,7 @@ impl EpisodeBatch {
             vehicle: Arc::new(load_vehicle(vehicle)?),
             sensors: sensors.to_string(),
             control_rate_hz,
+            record_every,
             episodes: (0..n).map(|_| None).collect(),
             pool,
         })
@@ -88,6 +92,7 @@ impl EpisodeBatch {
             seed,
             control_rate_hz: self.control_rate_hz,
             amplitude_factor,
+            record_every: self.record_every,
         };
         *slot = Some(AgentEpisode::new(self.vehicle.clone(), &spec)?);
         Ok(())

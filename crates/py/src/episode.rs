@@ -74,6 +74,8 @@ pub(crate) struct EpisodeSpec {
     pub control_rate_hz: f64,
     /// The sine with dwell's amplitude, times its A (FMVSS 126: 1.5 to 6.5); `None`: 6.5.
     pub amplitude_factor: Option<f64>,
+    /// Record every n-th plant step in the trace; 0: once per control period.
+    pub record_every: usize,
 }
 
 /// A catalogue maneuver in progress, stepped by an agent's per-wheel torque changes.
@@ -155,8 +157,14 @@ impl AgentEpisode {
                 ))
             })?,
         };
+        let dt_s = RunSettings::default().dt_s;
+        let record_every = match spec.record_every {
+            0 => ((1.0 / (spec.control_rate_hz * dt_s)).round() as usize).max(1),
+            n => n,
+        };
         let settings = RunSettings {
             sensors: sensor_model,
+            record_every,
             ..RunSettings::default()
         };
         let _ = ideal;
@@ -309,11 +317,12 @@ impl Episode {
     /// (s), `sensors` "production" (noisy, seeded by `seed`) or "ideal" (true signals and the
     /// true sideslip), the agent's rate `control_rate_hz`, and for the sine with dwell its
     /// amplitude as a multiple of its A (`amplitude_factor`, FMVSS 126: 1.5 to 6.5; 6.5
-    /// when None).
+    /// when None). The trace records every `record_every`-th plant step (0: once per control
+    /// period, which bounds a long episode's memory; the metrics then come from that trace).
     #[new]
     #[pyo3(signature = (maneuver, vehicle = "seed_car", *, speed_kmh = None, mu = None,
         split_mu = None, mirrored = false, duration_s = None, sensors = "production", seed = 0,
-        control_rate_hz = 100.0, amplitude_factor = None))]
+        control_rate_hz = 100.0, amplitude_factor = None, record_every = 1))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         maneuver: &str,
@@ -327,6 +336,7 @@ impl Episode {
         seed: u64,
         control_rate_hz: f64,
         amplitude_factor: Option<f64>,
+        record_every: usize,
     ) -> PyResult<Self> {
         let car = load_vehicle(vehicle)?;
         let spec = EpisodeSpec {
@@ -340,6 +350,7 @@ impl Episode {
             seed,
             control_rate_hz,
             amplitude_factor,
+            record_every,
         };
         Ok(Self {
             inner: AgentEpisode::new(Arc::new(car), &spec)?,

@@ -88,6 +88,7 @@ pub(crate) fn run_maneuver<'py>(
         seed,
         control_rate_hz: ctrl.rate_hz(),
         amplitude_factor: None,
+        record_every: 1,
     };
     // The same checks and maneuver as an episode's.
     let (m, settings) = AgentEpisode::maneuver_and_settings(&car, &spec)?;
