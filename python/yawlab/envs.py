@@ -56,6 +56,9 @@ def _reward(
     return reward - np.where(terminated, COST_LIMIT * np.maximum(0.0, time_left), 0.0)
 
 
+#: The ending codes of ``_core.EpisodeBatch.packed``.
+_ENDINGS = (None, "completed", "finished", "spun", "left_course")
+
 #: What ``reset(options=...)`` may fix.
 _RESET_OPTIONS = ("maneuver", "speed_kmh", "mu", "amplitude_factor")
 
@@ -360,26 +363,29 @@ class YawControlVectorEnv(VectorEnv):
         for i in np.flatnonzero(resetting):
             self._reset_one(int(i))
         self._batch.step(a, (~resetting).tolist())
-        state = self._batch.state()
-        obs = self._observations(state)
-        endings: List[Optional[str]] = state["ending"]
-        ended = np.array([e is not None for e in endings]) & ~resetting
-        terminated = ended & np.array([e in ("spun", "left_course") for e in endings])
+        # One array: observation, true yaw rate and sideslip, time left, ending code.
+        packed = self._batch.packed()
+        obs = np.clip(packed[:, :11].astype(np.float32), _OBS_LOW, _OBS_HIGH)
+        code = packed[:, 14]
+        ended = (code > 0) & ~resetting
+        terminated = ended & (code >= 3)
         truncated = ended & ~terminated
         rewards = _reward(
-            state["yaw_rate_radps"],
+            packed[:, 11],
             obs[:, 2].astype(np.float64),
-            state["sideslip_rad"],
+            packed[:, 12],
             self._mu,
             a,
             self.dt,
             terminated,
-            state["duration_s"] - state["time_s"],
+            packed[:, 13],
         )
         rewards = np.where(resetting, 0.0, rewards)
         self._autoreset = terminated | truncated
         info: Dict[str, Any] = {}
         if ended.any():
-            info["ending"] = np.array([e if d else None for e, d in zip(endings, ended)], dtype=object)
+            info["ending"] = np.array(
+                [_ENDINGS[int(c)] if d else None for c, d in zip(code, ended)], dtype=object
+            )
             info["_ending"] = ended
-        return obs, rewards.astype(np.float64), terminated, truncated, info
+        return obs, rewards, terminated, truncated, info

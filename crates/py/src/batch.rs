@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -12,6 +12,9 @@ use rayon::prelude::*;
 use yawlab_vehicle::Vehicle;
 
 use crate::episode::{load_vehicle, AgentEpisode, EpisodeSpec};
+
+/// Columns of [`EpisodeBatch::packed`].
+const PACKED: usize = 15;
 
 /// `n` episodes of one vehicle, each (re)started with its own maneuver, speed, road and seed,
 /// stepped together.
@@ -173,6 +176,29 @@ impl EpisodeBatch {
         d.set_item("duration_s", PyArray1::from_vec(py, dur))?;
         d.set_item("ending", ending)?;
         Ok(d)
+    }
+
+    /// The slots' state packed in one n x 15 float64 array, per row: the observation (11,
+    /// as `Episode.observation`), the true yaw rate (rad/s) and sideslip (rad), the time left
+    /// of the run's duration (s), and how it ended: 0 running, 1 completed, 2 finished,
+    /// 3 spun, 4 left the course (a slot never reset: a row of zeros).
+    fn packed<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let n = self.episodes.len();
+        let mut out = vec![0.0; n * PACKED];
+        for (row, e) in out.chunks_exact_mut(PACKED).zip(&self.episodes) {
+            let Some(e) = e else { continue };
+            row[..11].copy_from_slice(&e.observation());
+            (row[11], row[12]) = e.truth();
+            row[13] = e.duration_s() - e.time_s();
+            row[14] = match e.ending() {
+                None => 0.0,
+                Some("completed") => 1.0,
+                Some("finished") => 2.0,
+                Some("spun") => 3.0,
+                Some(_) => 4.0,
+            };
+        }
+        PyArray1::from_vec(py, out).reshape([n, PACKED])
     }
 
     /// Slot `i`'s maneuver metrics (as `Episode.report`).
