@@ -337,8 +337,8 @@ class YawControlVectorEnv(VectorEnv):
         )
         self._mu[i] = d["mu"]
 
-    def _observations(self, state: Dict[str, Any]) -> np.ndarray:
-        return np.clip(state["observation"].astype(np.float32), _OBS_LOW, _OBS_HIGH)
+    def _observations(self, packed: np.ndarray) -> np.ndarray:
+        return np.clip(packed[:, :11].astype(np.float32), _OBS_LOW, _OBS_HIGH)
 
     def reset(
         self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
@@ -348,7 +348,7 @@ class YawControlVectorEnv(VectorEnv):
         for i in range(self.num_envs):
             self._reset_one(i)
         self._autoreset[:] = False
-        return self._observations(self._batch.state()), {}
+        return self._observations(self._batch.packed()), {}
 
     def step(
         self, actions: Any
@@ -365,7 +365,7 @@ class YawControlVectorEnv(VectorEnv):
         self._batch.step(a, (~resetting).tolist())
         # One array: observation, true yaw rate and sideslip, time left, ending code.
         packed = self._batch.packed()
-        obs = np.clip(packed[:, :11].astype(np.float32), _OBS_LOW, _OBS_HIGH)
+        obs = self._observations(packed)
         code = packed[:, 14]
         ended = (code > 0) & ~resetting
         terminated = ended & (code >= 3)

@@ -148,36 +148,6 @@ impl EpisodeBatch {
         Ok(())
     }
 
-    /// The slots' state: a dict of `observation` (n x 11, as `Episode.observation`),
-    /// `yaw_rate_radps`, `sideslip_rad` (true), `time_s`, `duration_s`, and `ending` (a
-    /// list of str or None).
-    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let n = self.episodes.len();
-        let mut obs = vec![0.0; n * 11];
-        let (mut r, mut beta, mut t, mut dur) =
-            (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        let mut ending = Vec::with_capacity(n);
-        for (i, e) in self.episodes.iter().enumerate() {
-            let Some(e) = e else {
-                ending.push(None);
-                continue;
-            };
-            obs[i * 11..(i + 1) * 11].copy_from_slice(&e.observation());
-            (r[i], beta[i]) = e.truth();
-            (t[i], dur[i]) = (e.time_s(), e.duration_s());
-            ending.push(e.ending());
-        }
-        let d = PyDict::new(py);
-        let obs = PyArray1::from_vec(py, obs).reshape([n, 11])?;
-        d.set_item("observation", obs)?;
-        d.set_item("yaw_rate_radps", PyArray1::from_vec(py, r))?;
-        d.set_item("sideslip_rad", PyArray1::from_vec(py, beta))?;
-        d.set_item("time_s", PyArray1::from_vec(py, t))?;
-        d.set_item("duration_s", PyArray1::from_vec(py, dur))?;
-        d.set_item("ending", ending)?;
-        Ok(d)
-    }
-
     /// The slots' state packed in one n x 15 float64 array, per row: the observation (11,
     /// as `Episode.observation`), the true yaw rate (rad/s) and sideslip (rad), the time left
     /// of the run's duration (s), and how it ended: 0 running, 1 completed, 2 finished,

@@ -51,11 +51,11 @@ pub(crate) struct AgentEpisode {
     drive_max_nm: [f64; 4],
     /// The road friction the yaw-rate reference is limited by.
     mu: f64,
-    ideal: bool,
     /// Body length and width, m.
     vehicle_geometry: (f64, f64),
-    /// The controllers' sideslip estimator (production sensors), updated at every control
-    /// instant, and its last sideslip, rad.
+    /// The controllers' sideslip estimator (production sensors; none with ideal ones, whose
+    /// reading has the true sideslip), updated at every control instant, and its last
+    /// sideslip, rad.
     estimator: Option<Estimator>,
     sideslip_estimate_rad: f64,
 }
@@ -120,9 +120,9 @@ impl AgentEpisode {
             positive("split_mu[0]", Some(l))?;
             positive("split_mu[1]", Some(r))?;
         }
-        let (sensor_model, ideal) = match spec.sensors.as_str() {
-            "production" => (SensorModel::production(spec.seed), false),
-            "ideal" => (SensorModel::Ideal, true),
+        let sensor_model = match spec.sensors.as_str() {
+            "production" => SensorModel::production(spec.seed),
+            "ideal" => SensorModel::Ideal,
             other => {
                 return Err(PyValueError::new_err(format!(
                     "sensors must be 'production' or 'ideal', not {other:?}"
@@ -167,7 +167,6 @@ impl AgentEpisode {
             record_every,
             ..RunSettings::default()
         };
-        let _ = ideal;
         Ok((m, settings))
     }
 
@@ -190,7 +189,6 @@ impl AgentEpisode {
             brake_max_nm: [bf, bf, br, br],
             drive_max_nm: driven.map(|d| if d { t } else { 0.0 }),
             mu: road_mu,
-            ideal,
             vehicle_geometry: (p.geometry.body_length_m, p.geometry.body_width_m),
             estimator,
             sideslip_estimate_rad: 0.0,
@@ -422,7 +420,7 @@ impl Episode {
     /// Whether the sensors are ideal (the observation carries the true sideslip).
     #[getter]
     fn ideal_sensors(&self) -> bool {
-        self.inner.ideal
+        self.inner.estimator.is_none()
     }
 
     /// The maneuver's metrics on the run so far: a list of dicts with name, value, unit,

@@ -313,14 +313,21 @@ pub(crate) mod avx2 {
         let abs = _mm256_andnot_pd(_mm256_set1_pd(-0.0), x);
         let far = _mm256_cmp_pd::<_CMP_GT_OQ>(abs, _mm256_set1_pd(REDUCTION_LIMIT));
         if _mm256_movemask_pd(far) != 0 {
-            let mut v = [0.0; LANES];
-            // SAFETY: v holds four f64.
-            unsafe { _mm256_storeu_pd(v.as_mut_ptr(), x) };
-            let v = v.map(libm_trig::<F>);
-            // SAFETY: as above.
-            return unsafe { _mm256_loadu_pd(v.as_ptr()) };
+            return per_lane(x, libm_trig::<F>);
         }
         trig_v::<F>(x)
+    }
+
+    /// `f` (libm's) of each of four lanes, one by one.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn per_lane(x: __m256d, f: fn(f64) -> f64) -> __m256d {
+        let mut v = [0.0; LANES];
+        // SAFETY: v holds four f64.
+        unsafe { _mm256_storeu_pd(v.as_mut_ptr(), x) };
+        let v = v.map(f);
+        // SAFETY: as above.
+        unsafe { _mm256_loadu_pd(v.as_ptr()) }
     }
 
     /// exp of four lanes; libm for all four when one is beyond [`EXP_LIMIT`] or NaN.
@@ -330,12 +337,7 @@ pub(crate) mod avx2 {
         let abs = _mm256_andnot_pd(_mm256_set1_pd(-0.0), x);
         let near = _mm256_cmp_pd::<_CMP_LE_OQ>(abs, _mm256_set1_pd(EXP_LIMIT));
         if _mm256_movemask_pd(near) != 0b1111 {
-            let mut v = [0.0; LANES];
-            // SAFETY: v holds four f64.
-            unsafe { _mm256_storeu_pd(v.as_mut_ptr(), x) };
-            let v = v.map(f64::exp);
-            // SAFETY: as above.
-            return unsafe { _mm256_loadu_pd(v.as_ptr()) };
+            return per_lane(x, f64::exp);
         }
         // x = n ln2 + r, |r| <= ln2 / 2; exp(x) = 2^n exp(r).
         let n = _mm256_round_pd::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(

@@ -656,6 +656,7 @@ impl Vehicle {
             };
         }
 
+        let mut all_forces = [TireForces::ZERO; 4];
         if relax {
             // Lengths at no less than a quarter of the static load: a lifting wheel would
             // otherwise relax faster than the step can follow.
@@ -665,9 +666,6 @@ impl Vehicle {
                     fz[i].max(0.25 * d.static_load_n[i])
                 })),
             };
-        }
-        let mut all_forces = [TireForces::ZERO; 4];
-        if relax {
             let tan_alpha = std::array::from_fn(|i| s.tire_slip[i].tan_alpha);
             self.tires.evaluate_at_slip_tangents(
                 &mut inputs,
