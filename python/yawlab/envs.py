@@ -273,11 +273,21 @@ class YawControlVectorEnv(VectorEnv):
     (``threads``, 0: one per core) with the GIL released: ``gymnasium.make_vec(
     "yawlab/YawControl-v0", num_envs=N)``. The same arguments as :class:`YawControlEnv`.
 
-    Autoreset: next step (``metadata["autoreset_mode"]``): the step after a sub-env ended
-    resets it, ignores its action, and returns its first observation with reward 0 and
-    neither flag set. Each sub-env steps on its own, so results do not depend on
-    ``threads``. ``reset(options=...)`` fixes ``maneuver``, ``speed_kmh`` or ``mu`` for every
-    sub-env. At the end of a sub-env's episode ``info["ending"][i]`` says how it ended.
+    Autoreset (``autoreset_mode``, also in ``metadata["autoreset_mode"]``), as Gymnasium
+    documents it:
+
+    - ``AutoresetMode.NEXT_STEP`` (the default): the step after a sub-env ended resets it,
+      ignores its action, and returns its first observation with reward 0 and neither flag
+      set. At the end of a sub-env's episode ``info["ending"][i]`` says how it ended.
+    - ``AutoresetMode.SAME_STEP``: a sub-env that ends is reset within the same step; the
+      step returns its new episode's first observation, with the last one in
+      ``info["final_obs"][i]`` and how it ended in ``info["final_info"]["ending"][i]``
+      (``info["_final_obs"]`` marks them). Stable-Baselines3's adapter
+      (:class:`yawlab.sb3.Sb3VecEnv`) uses this mode.
+
+    Each sub-env steps on its own, so results do not depend on ``threads``.
+    ``reset(options=...)`` fixes ``maneuver``, ``speed_kmh``, ``mu`` or ``amplitude_factor``
+    for every sub-env.
     """
 
     metadata: Dict[str, Any] = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
@@ -293,7 +303,14 @@ class YawControlVectorEnv(VectorEnv):
         control_rate_hz: float = 100.0,
         threads: int = 0,
         amplitude_factor: Tuple[float, float] = (1.5, 6.5),
+        autoreset_mode: Any = AutoresetMode.NEXT_STEP,
     ) -> None:
+        modes = (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP)
+        autoreset_mode = AutoresetMode(autoreset_mode)
+        if autoreset_mode not in modes:
+            raise ValueError(f"autoreset_mode must be NEXT_STEP or SAME_STEP, not {autoreset_mode}")
+        self.autoreset_mode = autoreset_mode
+        self.metadata = {**self.metadata, "autoreset_mode": autoreset_mode}
         if num_envs < 1:
             raise ValueError(f"num_envs must be at least 1, not {num_envs}")
         if not maneuvers:
@@ -381,11 +398,24 @@ class YawControlVectorEnv(VectorEnv):
             packed[:, 13],
         )
         rewards = np.where(resetting, 0.0, rewards)
-        self._autoreset = terminated | truncated
         info: Dict[str, Any] = {}
         if ended.any():
-            info["ending"] = np.array(
-                [_ENDINGS[int(c)] if d else None for c, d in zip(code, ended)], dtype=object
-            )
-            info["_ending"] = ended
+            endings: Dict[str, Any] = {
+                "ending": np.array(
+                    [_ENDINGS[int(c)] if d else None for c, d in zip(code, ended)], dtype=object
+                ),
+                "_ending": ended,
+            }
+            if self.autoreset_mode == AutoresetMode.SAME_STEP:
+                final_obs = np.empty(self.num_envs, dtype=object)
+                for i in np.flatnonzero(ended):
+                    final_obs[i] = obs[i].copy()
+                    self._reset_one(int(i))
+                obs = self._observations(self._batch.packed())
+                info.update(final_obs=final_obs, _final_obs=ended, final_info=endings)
+                info["_final_info"] = ended
+            else:
+                info.update(endings)
+        if self.autoreset_mode == AutoresetMode.NEXT_STEP:
+            self._autoreset = terminated | truncated
         return obs, rewards, terminated, truncated, info
