@@ -12,6 +12,7 @@
 //! | `split_mu_braking` | ISO 14512 straight-ahead braking on split friction, open loop |
 //! | `seed_straight` | the seed paper's Figure 8: equal rear torques, no steering |
 //! | `seed_torque_split` | the seed paper's Figure 9: unequal rear torques, no steering |
+//! | `random_steer` | none: seeded band-limited random steering at a held speed |
 #![warn(missing_docs)]
 
 pub mod constant_radius;
@@ -19,6 +20,7 @@ pub mod filters;
 pub mod lane_change;
 mod options;
 pub mod pulse_steer;
+pub mod random_steer;
 pub mod seed;
 pub mod sine_with_dwell;
 pub mod split_mu_braking;
@@ -28,7 +30,7 @@ pub use options::ManeuverOptions;
 use yawlab_sim::Maneuver;
 
 /// The maneuvers by name, in catalogue order, with a one-line description each.
-pub const CATALOGUE: [(&str, &str); 9] = [
+pub const CATALOGUE: [(&str, &str); 10] = [
     ("lane_change", "ISO 3888-1 double lane change, closed loop, 80 km/h"),
     ("obstacle_avoidance", "ISO 3888-2 obstacle avoidance (moose test), closed loop, 80 km/h, throttle released"),
     ("sine_with_dwell", "FMVSS 126 sine with dwell: calibration, amplitude series, stability and responsiveness criteria"),
@@ -38,6 +40,7 @@ pub const CATALOGUE: [(&str, &str); 9] = [
     ("split_mu_braking", "ISO 14512 straight-ahead braking on split mu, open loop, 100 km/h: yaw, deviation, stopping distance"),
     ("seed_straight", "seed paper Fig. 8: equal drive torque on both rear wheels, no steering"),
     ("seed_torque_split", "seed paper Fig. 9: unequal rear drive torques, no steering"),
+    ("random_steer", "random steering (no standard): seeded sines in 0.2-1.2 Hz at 3 A, 80 km/h, 10 s"),
 ];
 
 /// Names of the maneuvers, in catalogue order.
@@ -60,6 +63,7 @@ pub fn build(name: &str, options: &ManeuverOptions) -> Option<Box<dyn Maneuver>>
         "split_mu_braking" => Box::new(split_mu_braking::SplitMuBraking::new(options)),
         "seed_straight" => Box::new(seed::SeedRun::straight(options)),
         "seed_torque_split" => Box::new(seed::SeedRun::torque_split(options)),
+        "random_steer" => Box::new(random_steer::RandomSteer::new(options)),
         _ => return None,
     })
 }

@@ -58,13 +58,14 @@ def test_reset_options_fix_the_episode():
         env.reset(options={"amplitude": 2.0})
 
 
-def test_a_larger_sine_with_dwell_amplitude_turns_the_car_harder():
+@pytest.mark.parametrize("maneuver", ["sine_with_dwell", "random_steer"])
+def test_a_larger_amplitude_turns_the_car_harder(maneuver):
     env = gym.make("yawlab/YawControl-v0")
     peaks = []
     for amplitude in (1.5, 3.0, 6.0):
         env.reset(
             seed=0,
-            options={"maneuver": "sine_with_dwell", "speed_kmh": 80.0, "mu": 1.0,
+            options={"maneuver": maneuver, "speed_kmh": 80.0, "mu": 1.0,
                      "amplitude_factor": amplitude},
         )
         peak = 0.0
@@ -151,3 +152,17 @@ def test_the_observed_sideslip_is_the_controllers_estimate():
             assert rms == 0.0
         else:
             assert 0.0 < rms < 0.6, rms
+
+
+def test_random_steering_is_drawn_from_the_episode_seed():
+    env = gym.make("yawlab/YawControl-v0")
+
+    def steering(seed: int) -> np.ndarray:
+        env.reset(seed=seed, options={"maneuver": "random_steer", "amplitude_factor": 2.0})
+        return np.array([env.step(np.zeros(4, np.float32))[0][5] for _ in range(300)])
+
+    a, b, c = steering(4), steering(4), steering(5)
+    # The steering-wheel angle as measured (the sensors' noise is seeded too).
+    np.testing.assert_array_equal(a, b)
+    assert np.abs(a - c).max() > 0.05
+    assert np.abs(a).max() > 0.05

@@ -28,7 +28,11 @@ def episode_return(env: gym.Env, weights: np.ndarray, seed: int) -> tuple:
 def test_a_cross_entropy_search_beats_the_passive_car():
     # The sine with dwell at the standard's single-run amplitude (6.5 A): the hard case.
     env = gym.make(
-        "yawlab/YawControl-v0", speed_kmh=(70.0, 100.0), mu=(0.4, 1.0), amplitude_factor=(6.5, 6.5)
+        "yawlab/YawControl-v0",
+        maneuvers=("lane_change", "sine_with_dwell"),
+        speed_kmh=(70.0, 100.0),
+        mu=(0.4, 1.0),
+        amplitude_factor=(6.5, 6.5),
     )
     rng = np.random.default_rng(0)
     mean, std = np.zeros(8), np.full(8, 2.0)

@@ -59,6 +59,12 @@ def _reward(
 #: The ending codes of ``_core.EpisodeBatch.packed``.
 _ENDINGS = (None, "completed", "finished", "spun", "left_course")
 
+#: The maneuvers whose steering amplitude is drawn (times A, FMVSS 126's A).
+_AMPLITUDE_MANEUVERS = ("sine_with_dwell", "random_steer")
+
+#: The maneuvers an episode is drawn from by default.
+DEFAULT_MANEUVERS = ("lane_change", "sine_with_dwell", "random_steer")
+
 #: What ``reset(options=...)`` may fix.
 _RESET_OPTIONS = ("maneuver", "speed_kmh", "mu", "amplitude_factor")
 
@@ -71,17 +77,20 @@ def _draw(
     amplitude_factor: Tuple[float, float],
     fixed: Dict[str, Any],
 ) -> Dict[str, Any]:
-    """One episode's maneuver, speed (km/h), road friction, sine-with-dwell amplitude factor
-    (None for other maneuvers) and sensor seed: drawn from ``rng`` unless ``fixed`` has them."""
+    """One episode's maneuver, speed (km/h), road friction, steering amplitude factor (None
+    for maneuvers without one) and seed (of the sensors, and of the random steering): drawn from ``rng`` unless ``fixed`` has them."""
     maneuver = fixed.get("maneuver") or maneuvers[int(rng.integers(len(maneuvers)))]
     speed = fixed.get("speed_kmh")
     speed = float(rng.uniform(*speed_kmh)) if speed is None else float(speed)
     friction = fixed.get("mu")
     friction = float(rng.uniform(*mu)) if friction is None else float(friction)
     amplitude = None
-    if maneuver != "sine_with_dwell" and "amplitude_factor" in fixed:
-        raise ValueError(f"amplitude_factor is the sine with dwell's; {maneuver!r} takes none")
-    if maneuver == "sine_with_dwell":
+    if maneuver not in _AMPLITUDE_MANEUVERS and "amplitude_factor" in fixed:
+        raise ValueError(
+            f"amplitude_factor is the sine with dwell's and the random steering's; "
+            f"{maneuver!r} takes none"
+        )
+    if maneuver in _AMPLITUDE_MANEUVERS:
         amplitude = fixed.get("amplitude_factor")
         amplitude = (
             float(rng.uniform(*amplitude_factor)) if amplitude is None else float(amplitude)
@@ -118,8 +127,10 @@ class YawControlEnv(gym.Env):
     """Keep a car that a driver steers through a maneuver on its yaw-rate reference.
 
     Each episode runs one maneuver from ``maneuvers`` (drawn uniformly; default the ISO 3888-1
-    lane change and the FMVSS 126 sine with dwell's single run, its amplitude drawn from
-    ``amplitude_factor`` (low, high) times its A, the standard's 1.5 to 6.5) at a speed drawn
+    lane change, the FMVSS 126 sine with dwell's single run, and random steering, a seeded
+    sum of sines in 0.2-1.2 Hz for 10 s; the last two at an amplitude drawn from
+    ``amplitude_factor`` (low, high) times A, FMVSS 126's A, the standard's 1.5 to 6.5; any
+    catalogue maneuver can be named) at a speed drawn
     from ``speed_kmh`` (low, high) on a road whose friction is drawn from ``mu`` (low, high),
     with ``vehicle`` (a preset name or a TOML file). ``reset(options=...)`` fixes any of
     ``maneuver``, ``speed_kmh``, ``mu``, ``amplitude_factor`` for that episode.
@@ -153,7 +164,7 @@ class YawControlEnv(gym.Env):
     def __init__(
         self,
         vehicle: str = "seed_car",
-        maneuvers: Sequence[str] = ("lane_change", "sine_with_dwell"),
+        maneuvers: Sequence[str] = DEFAULT_MANEUVERS,
         speed_kmh: Tuple[float, float] = (60.0, 100.0),
         mu: Tuple[float, float] = (0.5, 1.0),
         sensors: str = "production",
@@ -296,7 +307,7 @@ class YawControlVectorEnv(VectorEnv):
         self,
         num_envs: int = 1,
         vehicle: str = "seed_car",
-        maneuvers: Sequence[str] = ("lane_change", "sine_with_dwell"),
+        maneuvers: Sequence[str] = DEFAULT_MANEUVERS,
         speed_kmh: Tuple[float, float] = (60.0, 100.0),
         mu: Tuple[float, float] = (0.5, 1.0),
         sensors: str = "production",

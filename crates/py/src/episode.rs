@@ -9,6 +9,7 @@ use pyo3::types::PyDict;
 use std::sync::Arc;
 use yawlab_controllers::car::Car;
 use yawlab_controllers::estimator::Estimator;
+use yawlab_maneuvers::random_steer::RandomSteer;
 use yawlab_maneuvers::sine_with_dwell::SineWithDwell;
 use yawlab_maneuvers::ManeuverOptions;
 use yawlab_sim::{
@@ -72,7 +73,8 @@ pub(crate) struct EpisodeSpec {
     pub sensors: String,
     pub seed: u64,
     pub control_rate_hz: f64,
-    /// The sine with dwell's amplitude, times its A (FMVSS 126: 1.5 to 6.5); `None`: 6.5.
+    /// The sine with dwell's or the random steering's amplitude, times A (FMVSS 126's A; its
+    /// series: 1.5 to 6.5); `None`: the maneuver's own (6.5, 3).
     pub amplitude_factor: Option<f64>,
     /// Record every n-th plant step in the trace; 0: once per control period.
     pub record_every: usize,
@@ -144,9 +146,17 @@ impl AgentEpisode {
                 swd.amplitude_factor = amplitude_factor;
                 Box::new(swd)
             }
+            // The episode's seed draws the steering too.
+            ("random_steer", amplitude_factor) => {
+                let mut random = RandomSteer::new(&options).with_seed(spec.seed);
+                if let Some(f) = amplitude_factor {
+                    random.amplitude_factor = f;
+                }
+                Box::new(random)
+            }
             (_, Some(_)) => {
                 return Err(PyValueError::new_err(format!(
-                    "amplitude_factor is the sine with dwell's; {:?} takes none",
+                    "amplitude_factor is the sine with dwell's and the random steering's; {:?} takes none",
                     spec.maneuver
                 )))
             }
