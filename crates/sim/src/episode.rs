@@ -93,6 +93,39 @@ pub struct Episode<V: Borrow<Vehicle>, M: ManeuverRef> {
     path_hint: usize,
     trace: Trace,
     ending: Option<Ending>,
+    /// The steering from outside, once [`Episode::steer`] took it from the driver.
+    outside_steering: Option<OutsideSteering>,
+}
+
+/// Steering given from outside the loop ([`Episode::steer`]): a steering robot turning the
+/// wheel toward a target angle at a bounded rate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct OutsideSteering {
+    /// The angle asked for, rad.
+    target_rad: f64,
+    /// Largest steering-wheel rate, rad/s.
+    rate_limit_radps: f64,
+    /// The angle applied at the step before the current one, rad.
+    previous_rad: f64,
+    /// The angle applied at the current step, rad.
+    angle_rad: f64,
+}
+
+impl OutsideSteering {
+    /// The current step's angle for steps of `dt_s` (s): one rate-limited move from the
+    /// previous step's angle toward the target.
+    fn current(&mut self, dt_s: f64) -> f64 {
+        let most = self.rate_limit_radps * dt_s;
+        self.angle_rad =
+            self.previous_rad + (self.target_rad - self.previous_rad).clamp(-most, most);
+        self.angle_rad
+    }
+
+    /// Move on to the next step and return its angle.
+    fn advance(&mut self, dt_s: f64) -> f64 {
+        self.previous_rad = self.angle_rad;
+        self.current(dt_s)
+    }
 }
 
 impl<V: Borrow<Vehicle>, M: ManeuverRef> Episode<V, M> {
@@ -141,6 +174,7 @@ impl<V: Borrow<Vehicle>, M: ManeuverRef> Episode<V, M> {
             path_hint: 0,
             trace,
             ending: None,
+            outside_steering: None,
             road,
         };
         episode.advance_to_control_instant();
@@ -174,6 +208,25 @@ impl<V: Borrow<Vehicle>, M: ManeuverRef> Episode<V, M> {
                 return;
             }
         }
+    }
+
+    /// Take the steering wheel from the driver (who keeps the pedals) for the rest of the
+    /// run: from the current step on, the wheel turns toward `steering_wheel_angle_rad`
+    /// (rad) at most at `rate_limit_radps` (rad/s, > 0), as a steering robot does, starting
+    /// from the angle the driver had. Call again at any control instant for a new target; the
+    /// sensors read the wheel's angle. For an agent that drives the maneuver itself.
+    pub fn steer(&mut self, steering_wheel_angle_rad: f64, rate_limit_radps: f64) {
+        let from = self.request.steering_wheel_angle_rad;
+        let s = self.outside_steering.get_or_insert(OutsideSteering {
+            target_rad: from,
+            rate_limit_radps,
+            previous_rad: from,
+            angle_rad: from,
+        });
+        s.target_rad = steering_wheel_angle_rad;
+        s.rate_limit_radps = rate_limit_radps;
+        // The current step's angle again, toward the new target (not a second move).
+        self.request.steering_wheel_angle_rad = s.current(self.settings.dt_s);
     }
 
     /// How the run ended, once it has.
@@ -232,6 +285,9 @@ impl<V: Borrow<Vehicle>, M: ManeuverRef> Episode<V, M> {
     /// a command).
     fn driver_update(&mut self) -> bool {
         self.request = self.driver.update(&self.state, &self.outputs);
+        if let Some(s) = self.outside_steering.as_mut() {
+            self.request.steering_wheel_angle_rad = s.advance(self.settings.dt_s);
+        }
         if !self.k.is_multiple_of(self.control_every) {
             return false;
         }

@@ -165,3 +165,66 @@ fn an_owned_episode_runs_on_another_thread() {
     assert_eq!(there, run_out(owned(1.5)));
     assert_ne!(there, run_out(owned(1.0)));
 }
+
+/// Steering from outside: the wheel leaves the driver's angle, turns toward each target at
+/// the rate limit and holds it; the driver keeps the pedals (the speed stays held), the
+/// sensors read the wheel, and the trace records it.
+#[test]
+fn steering_from_outside_is_rate_limited_and_leaves_the_pedals_to_the_driver() {
+    let vehicle = load_vehicle("seed_car").unwrap();
+    let m = Weave {
+        amplitude_rad: 0.5,
+        mu: 1.0,
+    };
+    let mut episode = Episode::new(
+        &vehicle,
+        Box::new(m) as Box<dyn Maneuver>,
+        100.0,
+        RunSettings::default(),
+    );
+    // 0.2 s of the driver's weave (at 0.5 sin(0.2 pi) = 0.294 rad by then), then the wheel
+    // taken to 0.3 rad at 2 rad/s for 0.5 s, then to -0.1 rad.
+    for _ in 0..20 {
+        episode.step(ActuatorCommand::default(), ControllerTelemetry::default());
+    }
+    let from = episode.observation().request.steering_wheel_angle_rad;
+    assert!(
+        (from - 0.5 * (0.2 * std::f64::consts::PI).sin()).abs() < 0.01,
+        "{from}"
+    );
+    for k in 0..100 {
+        let target = if k < 50 { 0.3 } else { -0.1 };
+        episode.steer(target, 2.0);
+        episode.step(ActuatorCommand::default(), ControllerTelemetry::default());
+    }
+    let trace = episode.trace();
+    let (t, swa, speed) = (
+        trace.time(),
+        trace.channel("steering_wheel_angle_rad"),
+        trace.channel("speed_mps"),
+    );
+    // Up to 0.2 s the driver's; from then on at most 2 rad/s * 1 ms per step.
+    for k in 1..t.len() {
+        if t[k] > 0.2 + 1e-9 {
+            assert!(
+                (swa[k] - swa[k - 1]).abs() <= 2.0e-3 + 1e-12,
+                "t = {}",
+                t[k]
+            );
+        }
+    }
+    let at = |time: f64| swa[t.partition_point(|v| *v < time - 1e-9)];
+    // Just before 0.7 s (0.5 s after taking the wheel): 0.3 rad reached (it was 0.006 rad
+    // away at 0.2 s).
+    assert!((at(0.699) - 0.3).abs() < 1e-12, "{}", at(0.699));
+    // The new target from the 0.7 s step on: 0.4 rad away, 0.2 s at 2 rad/s; at 0.8 s 101
+    // steps of 2 mrad done.
+    assert!((at(0.8) - (0.3 - 0.202)).abs() < 1e-9, "{}", at(0.8));
+    assert!((at(1.0) + 0.1).abs() < 1e-12, "{}", at(1.0));
+    // The sensors read the wheel at the instant (the default production sensors: within
+    // their noise and quantisation).
+    let seen = episode.observation().reading.steering_wheel_angle_rad;
+    assert!((seen + 0.1).abs() < 2e-3, "{seen}");
+    // The driver still holds 20 m/s.
+    assert!(speed.iter().all(|v| (v - 20.0).abs() < 0.3));
+}
