@@ -4,6 +4,10 @@
   evaluated over numpy arrays with broadcasting.
 - ``gymnasium.make("yawlab/YawControl-v0")`` (:class:`yawlab.envs.YawControlEnv`): keep a
   car a driver steers through a maneuver on its yaw-rate reference with per-wheel torques.
+- ``gymnasium.make("yawlab/LaneChange-v0")`` (:class:`yawlab.lane_change.LaneChangeEnv`):
+  drive the ISO 3888-1 lane change, steering and per-wheel torques, without hitting a cone.
+- :mod:`yawlab.sb3`: Stable-Baselines3's ``VecEnv`` over the native vector env (imports
+  Stable-Baselines3, which the rest of yawlab does not).
 - :class:`Vehicle`: the presets and TOML vehicle files, their parameters and tires.
 - :func:`run_maneuver`: a whole catalogue maneuver with a Rust controller by name or a
   Python policy; its metrics and trace.
@@ -37,3 +41,4 @@ gymnasium.register(
     entry_point="yawlab.envs:YawControlEnv",
     vector_entry_point="yawlab.envs:YawControlVectorEnv",
 )
+gymnasium.register(id="yawlab/LaneChange-v0", entry_point="yawlab.lane_change:LaneChangeEnv")

@@ -112,6 +112,23 @@ def _fixed_options(options: Optional[Dict[str, Any]]) -> Dict[str, Any]:
     return fixed
 
 
+def _checked_action(action: Any, size: int) -> np.ndarray:
+    """``action`` as float64 of shape (size,), clipped to [-1, 1]; ValueError for another
+    shape or a value that is not finite."""
+    a = np.asarray(action, dtype=np.float64)
+    if a.shape != (size,):
+        raise ValueError(f"the action must have shape ({size},), not {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"the action must be finite, not {a.tolist()}")
+    return np.clip(a, -1.0, 1.0)
+
+
+def _draw_episode(episode: "_core.Episode") -> np.ndarray:
+    """A top-down picture of the episode's car on its course (:func:`top_down`)."""
+    truth = episode.truth()
+    return top_down(episode.course(), (truth["x_m"], truth["y_m"], truth["yaw_rad"]))
+
+
 def _check_ranges(
     speed_kmh: Tuple[float, float],
     mu: Tuple[float, float],
@@ -225,9 +242,7 @@ class YawControlEnv(gym.Env):
         a (320, 480, 3) uint8 array centred on the car (see :func:`yawlab.render.top_down`)."""
         if self.render_mode != "rgb_array" or self._episode is None:
             return None
-        truth = self._episode.truth()
-        pose = (truth["x_m"], truth["y_m"], truth["yaw_rad"])
-        return top_down(self._episode.course(), pose)
+        return _draw_episode(self._episode)
 
     def reset(
         self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
@@ -246,12 +261,7 @@ class YawControlEnv(gym.Env):
     def step(self, action: Any) -> Tuple[np.ndarray, float, bool, bool, Dict[str, Any]]:
         if self._episode is None:
             raise RuntimeError("call reset() before step()")
-        a = np.asarray(action, dtype=np.float64)
-        if a.shape != (4,):
-            raise ValueError(f"the action must have shape (4,), not {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"the action must be finite, not {a.tolist()}")
-        a = np.clip(a, -1.0, 1.0)
+        a = _checked_action(action, 4)
         episode = self._episode
         episode.step(a)
         truth = episode.truth()

@@ -96,6 +96,7 @@ impl EpisodeBatch {
             control_rate_hz: self.control_rate_hz,
             amplitude_factor,
             record_every: self.record_every,
+            track_cones: false,
         };
         *slot = Some(AgentEpisode::new(self.vehicle.clone(), &spec)?);
         Ok(())

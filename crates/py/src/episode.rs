@@ -9,6 +9,7 @@ use pyo3::types::PyDict;
 use std::sync::Arc;
 use yawlab_controllers::car::Car;
 use yawlab_controllers::estimator::Estimator;
+use yawlab_maneuvers::lane_change::cones_hit;
 use yawlab_maneuvers::random_steer::RandomSteer;
 use yawlab_maneuvers::sine_with_dwell::SineWithDwell;
 use yawlab_maneuvers::ManeuverOptions;
@@ -59,6 +60,11 @@ pub(crate) struct AgentEpisode {
     /// sideslip, rad.
     estimator: Option<Estimator>,
     sideslip_estimate_rad: f64,
+    /// With `track_cones`: per cone of the course, whether the car's outline has passed over
+    /// it (checked from each control instant's pose to the next's, interpolated).
+    cones_hit: Option<Vec<bool>>,
+    /// Where the path projection of [`AgentEpisode::path_view`] last found the car.
+    path_hint: usize,
 }
 
 /// How an episode is set up (see [`Episode`]'s constructor).
@@ -78,6 +84,8 @@ pub(crate) struct EpisodeSpec {
     pub amplitude_factor: Option<f64>,
     /// Record every n-th plant step in the trace; 0: once per control period.
     pub record_every: usize,
+    /// Count the cones the car's outline passes over (the lane changes' cones).
+    pub track_cones: bool,
 }
 
 /// A catalogue maneuver in progress, stepped by an agent's per-wheel torque changes.
@@ -202,8 +210,13 @@ impl AgentEpisode {
             vehicle_geometry: (p.geometry.body_length_m, p.geometry.body_width_m),
             estimator,
             sideslip_estimate_rad: 0.0,
+            cones_hit: None,
+            path_hint: 0,
             inner: yawlab_sim::Episode::new(vehicle, m, spec.control_rate_hz, settings),
         };
+        if spec.track_cones {
+            episode.cones_hit = Some(vec![false; episode.inner.course().cones.len()]);
+        }
         episode.estimate();
         Ok(episode)
     }
@@ -274,8 +287,67 @@ impl AgentEpisode {
                 command.drive_torque_delta_nm[i] = ai * self.drive_max_nm[i];
             }
         }
+        let before = self.pose();
         self.inner.step(command, ControllerTelemetry::default());
         self.estimate();
+        if let Some(hit) = self.cones_hit.as_mut() {
+            let (s, _) = self.inner.state();
+            let (length, width) = self.vehicle_geometry;
+            let check = cones_hit(
+                &[before.0, s.x_m],
+                &[before.1, s.y_m],
+                &[before.2, s.yaw_rad],
+                length,
+                width,
+                0.0,
+                &self.inner.course().cones,
+            );
+            for (h, now) in hit.iter_mut().zip(check.hit) {
+                *h |= now;
+            }
+        }
+    }
+
+    /// The CG's world x, y (m) and the heading (rad) now.
+    fn pose(&self) -> (f64, f64, f64) {
+        let (s, _) = self.inner.state();
+        (s.x_m, s.y_m, s.yaw_rad)
+    }
+
+    /// Turn the steering wheel toward `angle_rad` at most at `rate_limit_radps` from now on
+    /// ([`yawlab_sim::Episode::steer`]).
+    pub(crate) fn steer(&mut self, angle_rad: f64, rate_limit_radps: f64) {
+        self.inner.steer(angle_rad, rate_limit_radps);
+    }
+
+    /// Cones hit so far (`None` without `track_cones`).
+    pub(crate) fn cones_hit(&self) -> Option<usize> {
+        self.cones_hit
+            .as_ref()
+            .map(|h| h.iter().filter(|x| **x).count())
+    }
+
+    /// What a driver sees of the course's path from the car (see [`Episode::path_view`]);
+    /// `None` when the course has no path.
+    pub(crate) fn path_view(&mut self, distances_m: &[f64]) -> Option<Vec<f64>> {
+        let (x, y, yaw) = self.pose();
+        let path = self.inner.course().path.as_ref()?;
+        let here = path.project_near(x, y, self.path_hint);
+        self.path_hint = here.segment;
+        let heading_error = wrap_angle(path.heading_at(here.station_m) - yaw);
+        let (sin, cos) = yaw.sin_cos();
+        let mut out = Vec::with_capacity(4 + distances_m.len());
+        out.extend([
+            here.station_m,
+            path.length_m(),
+            here.lateral_m,
+            heading_error,
+        ]);
+        out.extend(distances_m.iter().map(|d| {
+            let (px, py) = path.point_at(here.station_m + d);
+            -sin * (px - x) + cos * (py - y)
+        }));
+        Some(out)
     }
 
     pub(crate) fn ending(&self) -> Option<&'static str> {
@@ -306,6 +378,11 @@ impl AgentEpisode {
     }
 }
 
+/// `angle` wrapped into [-pi, pi), rad.
+fn wrap_angle(angle: f64) -> f64 {
+    (angle + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+}
+
 /// A metric as a dict: name, value, unit, criterion (or None), passed (or None).
 pub(crate) fn metric_dict<'py>(py: Python<'py>, m: &Metric) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -327,10 +404,13 @@ impl Episode {
     /// amplitude as a multiple of its A (`amplitude_factor`, FMVSS 126: 1.5 to 6.5; 6.5
     /// when None). The trace records every `record_every`-th plant step (0: once per control
     /// period, which bounds a long episode's memory; the metrics then come from that trace).
+    /// With `track_cones` the episode counts the cones of the course the car's outline
+    /// (body length x width about the CG) passes over (`cones_hit`).
     #[new]
     #[pyo3(signature = (maneuver, vehicle = "seed_car", *, speed_kmh = None, mu = None,
         split_mu = None, mirrored = false, duration_s = None, sensors = "production", seed = 0,
-        control_rate_hz = 100.0, amplitude_factor = None, record_every = 1))]
+        control_rate_hz = 100.0, amplitude_factor = None, record_every = 1,
+        track_cones = false))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         maneuver: &str,
@@ -345,6 +425,7 @@ impl Episode {
         control_rate_hz: f64,
         amplitude_factor: Option<f64>,
         record_every: usize,
+        track_cones: bool,
     ) -> PyResult<Self> {
         let car = load_vehicle(vehicle)?;
         let spec = EpisodeSpec {
@@ -359,6 +440,7 @@ impl Episode {
             control_rate_hz,
             amplitude_factor,
             record_every,
+            track_cones,
         };
         Ok(Self {
             inner: AgentEpisode::new(Arc::new(car), &spec)?,
@@ -400,6 +482,55 @@ impl Episode {
         AgentEpisode::check_action(a)?;
         self.inner.step(a);
         Ok(())
+    }
+
+    /// Take the steering wheel from the maneuver's driver (who keeps the pedals) for the rest
+    /// of the run: from now on it turns toward `steering_wheel_angle_rad` (rad) at most at
+    /// `rate_limit_radps` (rad/s), as a steering robot does. Call it before each `step` with
+    /// a new target. Raises ValueError for a value that is not finite (or a rate <= 0).
+    fn steer(&mut self, steering_wheel_angle_rad: f64, rate_limit_radps: f64) -> PyResult<()> {
+        if !steering_wheel_angle_rad.is_finite() {
+            return Err(PyValueError::new_err(format!(
+                "the steering-wheel angle must be finite, not {steering_wheel_angle_rad}"
+            )));
+        }
+        if !(rate_limit_radps.is_finite() && rate_limit_radps > 0.0) {
+            return Err(PyValueError::new_err(format!(
+                "the steering rate limit must be finite and > 0 rad/s, not {rate_limit_radps}"
+            )));
+        }
+        self.inner.steer(steering_wheel_angle_rad, rate_limit_radps);
+        Ok(())
+    }
+
+    /// Cones of the course the car's outline has passed over so far (each counted once);
+    /// None unless the episode was made with `track_cones=True`.
+    #[getter]
+    fn cones_hit(&self) -> Option<usize> {
+        self.inner.cones_hit()
+    }
+
+    /// What a driver sees of the course's reference path from the car now, float64: the
+    /// car's station along the path (m), the path's length (m), the CG's lateral offset from
+    /// it (m, positive: left of it), the heading error (the path's heading minus the car's,
+    /// rad, in [-pi, pi)), then for each of `distances_m` the lateral position (m, in the
+    /// car's axes, positive: left) of the path's point that far ahead of the car's station.
+    /// Raises ValueError when the maneuver has no path.
+    fn path_view<'py>(
+        &mut self,
+        py: Python<'py>,
+        distances_m: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        if let Some(d) = distances_m.iter().find(|d| !d.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "distances must be finite, not {d}"
+            )));
+        }
+        let view = self
+            .inner
+            .path_view(&distances_m)
+            .ok_or_else(|| PyValueError::new_err("the maneuver's course has no path"))?;
+        Ok(PyArray1::from_vec(py, view))
     }
 
     /// True once the run has ended.

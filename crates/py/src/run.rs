@@ -89,6 +89,7 @@ pub(crate) fn run_maneuver<'py>(
         control_rate_hz: ctrl.rate_hz(),
         amplitude_factor: None,
         record_every: 1,
+        track_cones: false,
     };
     // The same checks and maneuver as an episode's.
     let (m, settings) = AgentEpisode::maneuver_and_settings(&car, &spec)?;
