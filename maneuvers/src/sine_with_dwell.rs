@@ -25,6 +25,9 @@
 //! - responsiveness (amplitudes >= 5 A): the lateral displacement of the CG 1.07 s after BOS
 //!   is at least 1.83 m (GVWR <= 3500 kg) or 1.52 m (heavier).
 //!
+//! A run that spun or ended before a criterion's instant has no value there: that metric is
+//! left out of its report (no NaN), and its failed "run completed" check fails the run.
+//!
 //! BOS: the filtered steering-wheel angle first reaches 5 deg (in the first steer
 //! direction). COS: it returns to zero after the dwell (first zero crossing after its most
 //! negative value). The steering reversal is its first zero crossing after BOS; the first
@@ -469,6 +472,9 @@ impl SwdCriteria {
             ),
             None => Metric::info(&displacement, self.lateral_displacement_m, "m"),
         });
+        // A point in time the run never reached (it spun or ended first) has no value: left
+        // out (no NaN in a report; the run's "run completed" check fails it).
+        m.retain(|metric| metric.value.is_finite());
         m
     }
 }

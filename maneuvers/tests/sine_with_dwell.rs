@@ -20,7 +20,9 @@ use std::f64::consts::PI;
 use yawlab_maneuvers::filters::Butterworth;
 use yawlab_maneuvers::sine_with_dwell::{SeriesPlan, SineWithDwell};
 use yawlab_maneuvers::ManeuverOptions;
-use yawlab_sim::{run, ActuatorCommand, Ending, Passive, RunSettings, SampleExtras, Trace};
+use yawlab_sim::{
+    run, ActuatorCommand, Ending, Maneuver, Passive, RunSettings, SampleExtras, Trace,
+};
 use yawlab_vehicle::{load_vehicle, VehicleInput, VehicleOutputs};
 
 /// Amplitude of a filtered sine in the middle of a long record.
@@ -390,4 +392,35 @@ fn short_series_runs_both_sides() {
         .iter()
         .all(|r| !r.criteria.unwrap().responsiveness_applies));
     assert!((series.runs[2].factor - 2.0).abs() < 1e-12);
+}
+
+/// A run that ends before COS + 1.75 s (here cut 1.2 s after COS, as a spin would) has no
+/// ratio there: its report leaves that metric out (no NaN anywhere) and fails.
+#[test]
+fn a_run_that_ends_early_reports_no_nan_and_fails() {
+    let vehicle = load_vehicle("seed_car").unwrap();
+    let mut m = SineWithDwell::new(&ManeuverOptions::default());
+    m.amplitude_factor = 6.5;
+    // COS at about 2.94 s (BOS about 1.0 s, then 1 / 0.7 Hz and the 0.5 s dwell).
+    let settings = RunSettings {
+        duration_s: Some(4.15),
+        ..RunSettings::default()
+    };
+    let result = run(&vehicle, &m, &mut Passive, &settings);
+    let report = m.evaluate(&vehicle, &result.trace, Ending::Spun);
+    assert!(
+        report.metrics.iter().all(|x| x.value.is_finite()),
+        "{:?}",
+        report.metrics
+    );
+    let names: Vec<&str> = report.metrics.iter().map(|x| x.name.as_str()).collect();
+    assert!(
+        names.contains(&"yaw-rate ratio 1.00 s after COS"),
+        "{names:?}"
+    );
+    assert!(
+        !names.contains(&"yaw-rate ratio 1.75 s after COS"),
+        "{names:?}"
+    );
+    assert_eq!(report.passed(), Some(false));
 }

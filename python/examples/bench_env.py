@@ -1,8 +1,9 @@
 """Steps per second of yawlab/YawControl-v0, measured in one run (a benchmark, not a test).
 
-- the Rust loop alone: `_core.EpisodeBatch.step` on N episodes without reading any state back
-  (one Python call per N env-steps; 10 plant steps each at the default 100 Hz, the trace
-  recorded once per control step, as the environments record it);
+- the Rust loop alone: `_core.EpisodeBatch.step` on N episodes (one Python call per N
+  env-steps, returning the packed state array the vector env reads; 10 plant steps each at
+  the default 100 Hz, the trace recorded once per control step, as the environments record
+  it);
 - the single env through Python and Gymnasium (`gymnasium.make`, one step per call);
 - the vector env (`gymnasium.make_vec`) at N = 1, 16, 64, 256.
 
@@ -22,19 +23,28 @@ from yawlab import _core
 SECONDS = 2.0
 
 
+#: Per measure, the cores kept busy: process CPU time (all threads) over wall time.
+CORES: dict = {}
+
+
 def rate(step, per_call: int) -> float:
-    """env-steps per second of `step()`, each call doing `per_call` env-steps."""
-    calls, start = 0, time.perf_counter()
+    """env-steps per second of `step()`, each call doing `per_call` env-steps; the cores it
+    kept busy go to CORES[rate.current]."""
+    calls, start, cpu = 0, time.perf_counter(), time.process_time()
     while time.perf_counter() - start < SECONDS:
         step()
         calls += 1
-    return calls * per_call / (time.perf_counter() - start)
+    wall = time.perf_counter() - start
+    CORES[rate.current] = (time.process_time() - cpu) / wall
+    return calls * per_call / wall
+
+
+rate.current = ""
 
 
 def rust_loop(n: int) -> float:
     batch = _core.EpisodeBatch(n)
     actions = np.zeros((n, 4))
-    go = [True] * n
     calls = [0]
 
     def step():
@@ -43,7 +53,7 @@ def rust_loop(n: int) -> float:
         if calls[0] % 700 == 0:
             for i in range(n):
                 batch.reset(i, "constant_radius", 60.0, 1.0, i)
-        batch.step(actions, go)
+        batch.step(actions)
         calls[0] += 1
 
     return rate(step, n)
@@ -76,11 +86,17 @@ def main() -> None:
         ("single env through Gymnasium", single_env),
     ] + [(f"vector env, N = {n}", (lambda n=n: vector_env(n))) for n in (1, 16, 64, 256)]
     # Three rounds, interleaved, and the median of each (this machine's runs vary by 10-30 %).
-    rounds = [[m() for _, m in measures] for _ in range(3)]
+    rounds = []
+    for _ in range(3):
+        row = []
+        for what, m in measures:
+            rate.current = what
+            row.append(m())
+        rounds.append(row)
     medians = [float(np.median([r[i] for r in rounds])) for i in range(len(measures))]
-    print(f"{'what':<34} {'env-steps/s':>12}  (median of 3)")
+    print(f"{'what':<34} {'env-steps/s':>12}  (median of 3)  cores busy (last round)")
     for (what, _), r in zip(measures, medians):
-        print(f"{what:<34} {r:>12.0f}")
+        print(f"{what:<34} {r:>12.0f}  {CORES[what]:>14.2f}")
     rust64, vec64 = medians[0], medians[5]
     print(f"Python overhead of the vector env at N = 64: {100 * (rust64 / vec64 - 1):.0f} %")
 

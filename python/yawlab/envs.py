@@ -376,7 +376,9 @@ class YawControlVectorEnv(VectorEnv):
         self._mu[i] = d["mu"]
 
     def _observations(self, packed: np.ndarray) -> np.ndarray:
-        return np.clip(packed[:, :11].astype(np.float32), _OBS_LOW, _OBS_HIGH)
+        obs = packed[:, :11].astype(np.float32)
+        np.maximum(obs, _OBS_LOW, out=obs)
+        return np.minimum(obs, _OBS_HIGH, out=obs)
 
     def reset(
         self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
@@ -391,18 +393,21 @@ class YawControlVectorEnv(VectorEnv):
     def step(
         self, actions: Any
     ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, Dict[str, Any]]:
-        a = np.asarray(actions, dtype=np.float64)
+        a = np.array(actions, dtype=np.float64)  # a new, contiguous array
         if a.shape != (self.num_envs, 4):
             raise ValueError(f"the actions must have shape ({self.num_envs}, 4), not {a.shape}")
-        if not np.all(np.isfinite(a)):
+        if not np.isfinite(a).all():
             raise ValueError("the actions must be finite")
-        a = np.ascontiguousarray(np.clip(a, -1.0, 1.0))
+        np.maximum(a, -1.0, out=a)
+        np.minimum(a, 1.0, out=a)
         resetting = self._autoreset.copy()
-        for i in np.flatnonzero(resetting):
-            self._reset_one(int(i))
-        self._batch.step(a, (~resetting).tolist())
+        go = None
+        if resetting.any():
+            for i in np.flatnonzero(resetting):
+                self._reset_one(int(i))
+            go = (~resetting).tolist()
         # One array: observation, true yaw rate and sideslip, time left, ending code.
-        packed = self._batch.packed()
+        packed = self._batch.step(a, go)
         obs = self._observations(packed)
         code = packed[:, 14]
         ended = (code > 0) & ~resetting

@@ -28,7 +28,8 @@ def run_maneuver(
     a callable taking the observation of :class:`yawlab.envs.YawControlEnv` (float64, 11)
     and returning its action (4 values in [-1, 1]), called at ``control_rate_hz``.
     ``options`` are those of ``yawlab._core.Episode`` (``speed_kmh``, ``mu``, ``split_mu``,
-    ``mirrored``, ``duration_s``, ``sensors``, ``seed``).
+    ``mirrored``, ``duration_s``, ``sensors``, ``seed``, and for the sine with dwell and the
+    random steering ``amplitude_factor``).
 
     Returns a dict: ``ending``, ``metrics`` (the maneuver's, as dicts with name, value, unit,
     criterion, passed), ``trace`` (channel name -> array, one value per plant step; a pandas

@@ -102,16 +102,19 @@ impl EpisodeBatch {
         Ok(())
     }
 
-    /// Step every slot whose `step[i]` is true with its row of `actions` (n x 4, each value
-    /// finite and in [-1, 1]) for one control period, in parallel. Raises ValueError for a
-    /// bad action (naming its row) or a slot not started.
-    fn step(
+    /// Step every slot whose `step[i]` is true (every slot when `step` is None) with its row
+    /// of `actions` (n x 4, each value finite and in [-1, 1]) for one control period, in
+    /// parallel, and return the slots' state as `packed()` does. Raises ValueError for a bad
+    /// action (naming its row) or a slot not started.
+    #[pyo3(signature = (actions, step = None))]
+    fn step<'py>(
         &mut self,
-        py: Python<'_>,
+        py: Python<'py>,
         actions: PyReadonlyArray2<'_, f64>,
-        step: Vec<bool>,
-    ) -> PyResult<()> {
+        step: Option<Vec<bool>>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let n = self.episodes.len();
+        let step = step.unwrap_or_else(|| vec![true; n]);
         let shape = actions.shape();
         if shape != [n, 4] || step.len() != n {
             return Err(PyValueError::new_err(format!(
@@ -146,7 +149,7 @@ impl EpisodeBatch {
                     })
             })
         });
-        Ok(())
+        self.packed(py)
     }
 
     /// The slots' state packed in one n x 15 float64 array, per row: the observation (11,

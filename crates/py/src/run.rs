@@ -51,13 +51,13 @@ fn toml_table(config: Option<&Bound<'_, PyDict>>) -> PyResult<toml::Table> {
 
 /// Run `maneuver` with the Rust controller `controller` ("none", "pid", "lqr", "mpc") and
 /// its parameters `config` (a dict; see `maneuver --list` and controllers/PARAMETERS.md) on
-/// `vehicle`, with the options of `Episode`. Returns a dict: `ending`, `metrics` (as
+/// `vehicle`, with the options of `Episode` (`amplitude_factor` too). Returns a dict: `ending`, `metrics` (as
 /// `Episode.report`), `trace` (a dict of channel arrays), `simulated_s`,
 /// `realtime_factor`, `controller_calls`. A panic in the run is a `YawlabError`.
 #[pyfunction]
 #[pyo3(signature = (maneuver, controller = "none", vehicle = "seed_car", *, config = None,
     speed_kmh = None, mu = None, split_mu = None, mirrored = false, duration_s = None,
-    sensors = "production", seed = 0))]
+    sensors = "production", seed = 0, amplitude_factor = None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn run_maneuver<'py>(
     py: Python<'py>,
@@ -72,6 +72,7 @@ pub(crate) fn run_maneuver<'py>(
     duration_s: Option<f64>,
     sensors: &str,
     seed: u64,
+    amplitude_factor: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let car = Arc::new(load_vehicle(vehicle)?);
     let table = toml_table(config)?;
@@ -87,7 +88,7 @@ pub(crate) fn run_maneuver<'py>(
         sensors: sensors.to_string(),
         seed,
         control_rate_hz: ctrl.rate_hz(),
-        amplitude_factor: None,
+        amplitude_factor,
         record_every: 1,
         track_cones: false,
     };
