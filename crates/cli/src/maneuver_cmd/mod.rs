@@ -2,7 +2,8 @@
 //! controller, print a summary table, write the trace and a JSON summary.
 //!
 //! - [`args`]: the command line (clap) and the controllers to choose from.
-//! - [`summary`]: the [`summary::Summary`] of a run and its table.
+//! - [`yawlab_bench::summary`]: the [`Summary`] of a run and its table (shared with the
+//!   `bench` command).
 //! - [`output`]: the files of the output folder, one writer each.
 //!
 //! Exit status (see [`CmdError::exit_code`]): 0 when the run was simulated and its files
@@ -12,20 +13,19 @@
 
 pub mod args;
 pub mod output;
-pub mod summary;
 
 use std::fmt;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use yawlab_maneuvers::{ManeuverOptions, CATALOGUE};
-use yawlab_sim::{Controller, Maneuver, RunResult, RunSettings};
+use yawlab_sim::{Controller, RunSettings};
 use yawlab_tire::Tire;
 use yawlab_vehicle::{load_vehicle_parts, preset_names, Vehicle, VehicleError};
 
 pub use args::Cli;
 use output::{writers, Run};
-use summary::{ending_name, road_words, Summary};
+use yawlab_bench::summary::{self, ending_name, road_words, run_full, Summary};
 use yawlab_controllers::{ConfigError, CONTROLLERS};
 
 /// Why the command failed.
@@ -136,7 +136,7 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), CmdError> {
         sensors: cli.sensors.model(cli.seed),
         ..RunSettings::default()
     };
-    let result = simulate(
+    let result = run_full(
         &vehicle,
         &*maneuver,
         &mut *controller,
@@ -169,32 +169,6 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), CmdError> {
         .collect();
     output::write_all(&writers, &run, &summary, &folder)?;
     print(out, |out| summary::write_table(&summary, out))
-}
-
-/// Run the maneuver: once (the trace and recording), and for maneuvers with a multi-run
-/// procedure (sine_with_dwell: calibration and amplitude series; constant_radius: speed
-/// series) the whole procedure too, unless `single`: its report, the standard's verdict,
-/// then replaces the single run's, whose metrics follow it marked "trace run".
-fn simulate(
-    vehicle: &Vehicle,
-    maneuver: &dyn Maneuver,
-    controller: &mut dyn Controller,
-    settings: &RunSettings,
-    single: bool,
-) -> RunResult {
-    let mut result = yawlab_sim::run(vehicle, maneuver, controller, settings);
-    if !single {
-        if let Some(mut report) = maneuver.series_report(vehicle, controller, settings) {
-            for mut m in result.report.metrics.drain(..) {
-                m.name = format!("trace run: {}", m.name);
-                m.criterion = None;
-                m.pass = None;
-                report.metrics.push(m);
-            }
-            result.report = report;
-        }
-    }
-    result
 }
 
 /// Load the vehicle, with `--tire` on all four wheels if given; also the tire files' names

@@ -14,7 +14,7 @@ use anyhow::Context;
 use yawlab_sim::{Maneuver, RunResult};
 use yawlab_vehicle::Vehicle;
 
-use super::summary::Summary;
+use yawlab_bench::summary::Summary;
 
 /// What a writer can draw on: the run and what it was run with.
 pub struct Run<'a> {

@@ -1,15 +1,19 @@
 //! What a run gives, in one place: the [`Summary`] written as `summary.json` and printed as
-//! an aligned table ([`write_table`]).
+//! an aligned table ([`write_table`]), by the `maneuver` command and for each run of a
+//! benchmark; and [`run_full`], the run both make.
 
 use std::io::{self, Write};
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use yawlab_maneuvers::ManeuverOptions;
-use yawlab_sim::{ControllerTiming, Ending, Metric, Start};
+use yawlab_sim::{
+    Controller, ControllerTiming, Ending, Maneuver, Metric, RunResult, RunSettings, Start,
+};
+use yawlab_vehicle::Vehicle;
 use yawlab_vehicle::{Friction, Road};
 
 /// Everything known about one run, for the table and the JSON file.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// Version of yawlab that ran it.
     pub yawlab_version: String,
@@ -47,7 +51,7 @@ pub struct Summary {
 }
 
 /// The maneuver's name and description.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ManeuverInfo {
     /// Name, as given on the command line.
     pub name: String,
@@ -56,7 +60,7 @@ pub struct ManeuverInfo {
 }
 
 /// The runner's settings.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SettingsInfo {
     /// Plant step, s.
     pub step_s: f64,
@@ -71,7 +75,7 @@ pub struct SettingsInfo {
 }
 
 /// The vehicle.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct VehicleInfo {
     /// What `--vehicle` named: a preset or a parameter file.
     pub spec: String,
@@ -86,7 +90,7 @@ pub struct VehicleInfo {
 }
 
 /// The stability controller.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ControllerInfo {
     /// Name, as chosen with `--controller`.
     pub name: String,
@@ -106,7 +110,7 @@ pub struct ControllerInfo {
 }
 
 /// Timing of the run.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TimingInfo {
     /// Simulated time, s.
     pub simulated_s: f64,
@@ -119,7 +123,7 @@ pub struct TimingInfo {
 }
 
 /// Size of the recorded trace.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TraceInfo {
     /// Number of samples (rows).
     pub samples: usize,
@@ -128,7 +132,7 @@ pub struct TraceInfo {
 }
 
 /// A file written into the output folder.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FileInfo {
     /// File name inside the folder.
     pub file: String,
@@ -389,6 +393,33 @@ fn write_metrics(metrics: &[Metric], out: &mut dyn Write) -> io::Result<()> {
     Ok(())
 }
 
+/// Run `maneuver` once (the trace), and for maneuvers with a multi-run procedure
+/// (sine_with_dwell: calibration and amplitude series; constant_radius: speed series; the
+/// obstacle avoidance's speed search) the whole procedure too, unless `single`: its report,
+/// the standard's verdict, then replaces the single run's, whose metrics follow it marked
+/// "trace run".
+pub fn run_full(
+    vehicle: &Vehicle,
+    maneuver: &dyn Maneuver,
+    controller: &mut dyn Controller,
+    settings: &RunSettings,
+    single: bool,
+) -> RunResult {
+    let mut result = yawlab_sim::run(vehicle, maneuver, controller, settings);
+    if !single {
+        if let Some(mut report) = maneuver.series_report(vehicle, controller, settings) {
+            for mut m in result.report.metrics.drain(..) {
+                m.name = format!("trace run: {}", m.name);
+                m.criterion = None;
+                m.pass = None;
+                report.metrics.push(m);
+            }
+            result.report = report;
+        }
+    }
+    result
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -559,5 +590,12 @@ mod tests {
         assert_eq!(json["metrics"][2]["criterion"], serde_json::Value::Null);
         assert_eq!(json["road"]["friction"]["mu"], 0.3);
         assert_eq!(json["files"][1]["file"], "summary.json");
+    }
+
+    #[test]
+    fn the_summary_round_trips_through_json() {
+        let text = serde_json::to_string(&sample()).unwrap();
+        let back: Summary = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, sample());
     }
 }
