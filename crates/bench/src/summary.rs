@@ -3,9 +3,10 @@
 //! benchmark; and [`run_full`], the run both make.
 
 use std::io::{self, Write};
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
-use yawlab_maneuvers::ManeuverOptions;
+use yawlab_maneuvers::{ManeuverOptions, CATALOGUE};
 use yawlab_sim::{
     Controller, ControllerTiming, Ending, Maneuver, Metric, RunResult, RunSettings, Start,
 };
@@ -391,6 +392,134 @@ fn write_metrics(metrics: &[Metric], out: &mut dyn Write) -> io::Result<()> {
         )?;
     }
     Ok(())
+}
+
+/// What [`summarise`] reads: the run and what it was run with.
+pub struct RunContext<'a> {
+    /// The maneuver's catalogue name.
+    pub name: &'a str,
+    /// The options it was built with.
+    pub options: &'a ManeuverOptions,
+    /// The runner's settings.
+    pub settings: &'a RunSettings,
+    /// The maneuver.
+    pub maneuver: &'a dyn Maneuver,
+    /// The vehicle.
+    pub vehicle: &'a Vehicle,
+    /// What named the vehicle: a preset or a parameter file.
+    pub vehicle_spec: &'a str,
+    /// The tire files' names (front, rear).
+    pub tires: (String, String),
+    /// True when the vehicle's own tires were replaced.
+    pub tire_override: bool,
+    /// The controller, after the run (its statistics are over the trace run).
+    pub controller: &'a dyn Controller,
+    /// The controller's parameter file, if any.
+    pub controller_config: Option<String>,
+    /// The run.
+    pub result: &'a RunResult,
+    /// The output folder.
+    pub folder: &'a Path,
+}
+
+/// The summary of a run (without the files, which the writer of the folder adds).
+pub fn summarise(ctx: &RunContext) -> Summary {
+    let (name, options, settings) = (ctx.name, ctx.options, ctx.settings);
+    let maneuver = ctx.maneuver;
+    let result = ctx.result;
+    let description = Some(maneuver.description())
+        .filter(|d| !d.is_empty())
+        .or_else(|| {
+            CATALOGUE
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, d)| d.to_string())
+        })
+        .unwrap_or_default();
+    let road = settings.road.clone().unwrap_or_else(|| maneuver.road());
+    let mut notes = Vec::new();
+    if (options.mu.is_some() || options.split_mu.is_some()) && road != options.road() {
+        notes.push(format!(
+            "the maneuver runs on its own road ({}), not the one asked for ({})",
+            road_words(&road),
+            road_words(&options.road())
+        ));
+    }
+    let start = maneuver.start();
+    if let Some(kmh) = options.speed_kmh {
+        if (start.speed_mps * 3.6 - kmh).abs() > 1e-9 * kmh.max(1.0) {
+            notes.push(format!(
+                "the maneuver starts at {:.1} km/h, not the {kmh} km/h asked for",
+                start.speed_mps * 3.6
+            ));
+        }
+    }
+    let diverged = result
+        .trace
+        .names()
+        .iter()
+        .filter_map(|n| result.trace.column(n))
+        .any(|c| c.last().is_some_and(|v| !v.is_finite()));
+    if diverged {
+        notes.push(format!(
+            "the simulation diverged (non-finite values in the trace); try a smaller --step \
+             than {} s",
+            settings.dt_s
+        ));
+    }
+    let factor = result.realtime_factor();
+    Summary {
+        yawlab_version: env!("CARGO_PKG_VERSION").to_string(),
+        maneuver: ManeuverInfo {
+            name: name.to_string(),
+            description,
+        },
+        options: options.clone(),
+        settings: SettingsInfo {
+            step_s: settings.dt_s,
+            record_every: settings.record_every as u64,
+            duration_s: settings.duration_s,
+            maneuver_duration_s: maneuver.duration_s(),
+            spin_sideslip_rad: settings.spin_sideslip_rad,
+        },
+        vehicle: VehicleInfo {
+            spec: ctx.vehicle_spec.to_string(),
+            name: ctx.vehicle.params().name.clone(),
+            tire_front: ctx.tires.0.clone(),
+            tire_rear: ctx.tires.1.clone(),
+            tire_override: ctx.tire_override,
+        },
+        controller: ControllerInfo {
+            name: ctx.controller.name().to_string(),
+            rate_hz: ctx.controller.rate_hz(),
+            config: ctx.controller_config.clone(),
+            sensors: settings.sensors.name().to_string(),
+            sensor_seed: match settings.sensors {
+                yawlab_sim::SensorModel::Production { seed, .. } => Some(seed),
+                yawlab_sim::SensorModel::Ideal => None,
+            },
+            true_sideslip_given: settings.sensors == yawlab_sim::SensorModel::Ideal,
+            statistics: result.controller_statistics.clone(),
+        },
+        road,
+        start,
+        metrics: result.report.metrics.clone(),
+        passed: result.report.passed(),
+        ending: ending_name(result.ending).to_string(),
+        timing: TimingInfo {
+            simulated_s: result.simulated_s,
+            wall_s: result.wall_s,
+            realtime_factor: factor.is_finite().then_some(factor),
+            controller: result.controller,
+        },
+        trace: TraceInfo {
+            samples: result.trace.len(),
+            channels: result.trace.names().len(),
+        },
+        folder: ctx.folder.display().to_string(),
+        files: Vec::new(),
+        notes,
+    }
 }
 
 /// Run `maneuver` once (the trace), and for maneuvers with a multi-run procedure

@@ -19,13 +19,13 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use yawlab_maneuvers::{ManeuverOptions, CATALOGUE};
-use yawlab_sim::{Controller, RunSettings};
+use yawlab_sim::RunSettings;
 use yawlab_tire::Tire;
 use yawlab_vehicle::{load_vehicle_parts, preset_names, Vehicle, VehicleError};
 
 pub use args::Cli;
 use output::{writers, Run};
-use yawlab_bench::summary::{self, ending_name, road_words, run_full, Summary};
+use yawlab_bench::summary::{self, run_full, summarise, RunContext};
 use yawlab_controllers::{ConfigError, CONTROLLERS};
 
 /// Why the command failed.
@@ -150,16 +150,23 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), CmdError> {
         result: &result,
     };
     let writers = writers();
-    let mut summary = summarise(
-        cli,
+    let mut summary = summarise(&RunContext {
         name,
-        &options,
-        &settings,
-        &run,
-        &*controller,
+        options: &options,
+        settings: &settings,
+        maneuver: &*maneuver,
+        vehicle: &vehicle,
+        vehicle_spec: &cli.vehicle,
         tires,
-        &folder,
-    );
+        tire_override: cli.tire.is_some(),
+        controller: &*controller,
+        controller_config: cli
+            .controller_config
+            .as_ref()
+            .map(|p| p.display().to_string()),
+        result: &result,
+        folder: &folder,
+    });
     summary.files = writers
         .iter()
         .map(|w| summary::FileInfo {
@@ -192,118 +199,6 @@ fn load(cli: &Cli) -> Result<(Vehicle, (String, String)), CmdError> {
     };
     let vehicle = Vehicle::new(params, front, rear).map_err(vehicle_error)?;
     Ok((vehicle, names))
-}
-
-/// The summary of a run (without the files, which the caller adds).
-#[allow(clippy::too_many_arguments)]
-fn summarise(
-    cli: &Cli,
-    name: &str,
-    options: &ManeuverOptions,
-    settings: &RunSettings,
-    run: &Run,
-    controller: &dyn Controller,
-    tires: (String, String),
-    folder: &Path,
-) -> Summary {
-    let maneuver = run.maneuver;
-    let result = run.result;
-    let description = Some(maneuver.description())
-        .filter(|d| !d.is_empty())
-        .or_else(|| {
-            CATALOGUE
-                .iter()
-                .find(|(n, _)| *n == name)
-                .map(|(_, d)| d.to_string())
-        })
-        .unwrap_or_default();
-    let road = settings.road.clone().unwrap_or_else(|| maneuver.road());
-    let mut notes = Vec::new();
-    if (options.mu.is_some() || options.split_mu.is_some()) && road != options.road() {
-        notes.push(format!(
-            "the maneuver runs on its own road ({}), not the one asked for ({})",
-            road_words(&road),
-            road_words(&options.road())
-        ));
-    }
-    let start = maneuver.start();
-    if let Some(kmh) = options.speed_kmh {
-        if (start.speed_mps * 3.6 - kmh).abs() > 1e-9 * kmh.max(1.0) {
-            notes.push(format!(
-                "the maneuver starts at {:.1} km/h, not the {kmh} km/h asked for",
-                start.speed_mps * 3.6
-            ));
-        }
-    }
-    let diverged = result
-        .trace
-        .names()
-        .iter()
-        .filter_map(|n| result.trace.column(n))
-        .any(|c| c.last().is_some_and(|v| !v.is_finite()));
-    if diverged {
-        notes.push(format!(
-            "the simulation diverged (non-finite values in the trace); try a smaller --step \
-             than {} s",
-            settings.dt_s
-        ));
-    }
-    let factor = result.realtime_factor();
-    Summary {
-        yawlab_version: env!("CARGO_PKG_VERSION").to_string(),
-        maneuver: summary::ManeuverInfo {
-            name: name.to_string(),
-            description,
-        },
-        options: options.clone(),
-        settings: summary::SettingsInfo {
-            step_s: settings.dt_s,
-            record_every: cli.record_every,
-            duration_s: settings.duration_s,
-            maneuver_duration_s: maneuver.duration_s(),
-            spin_sideslip_rad: settings.spin_sideslip_rad,
-        },
-        vehicle: summary::VehicleInfo {
-            spec: cli.vehicle.clone(),
-            name: run.vehicle.params().name.clone(),
-            tire_front: tires.0,
-            tire_rear: tires.1,
-            tire_override: cli.tire.is_some(),
-        },
-        controller: summary::ControllerInfo {
-            name: controller.name().to_string(),
-            rate_hz: controller.rate_hz(),
-            config: cli
-                .controller_config
-                .as_ref()
-                .map(|p| p.display().to_string()),
-            sensors: settings.sensors.name().to_string(),
-            sensor_seed: match settings.sensors {
-                yawlab_sim::SensorModel::Production { seed, .. } => Some(seed),
-                yawlab_sim::SensorModel::Ideal => None,
-            },
-            true_sideslip_given: settings.sensors == yawlab_sim::SensorModel::Ideal,
-            statistics: result.controller_statistics.clone(),
-        },
-        road,
-        start,
-        metrics: result.report.metrics.clone(),
-        passed: result.report.passed(),
-        ending: ending_name(result.ending).to_string(),
-        timing: summary::TimingInfo {
-            simulated_s: result.simulated_s,
-            wall_s: result.wall_s,
-            realtime_factor: factor.is_finite().then_some(factor),
-            controller: result.controller,
-        },
-        trace: summary::TraceInfo {
-            samples: result.trace.len(),
-            channels: result.trace.names().len(),
-        },
-        folder: folder.display().to_string(),
-        files: Vec::new(),
-        notes,
-    }
 }
 
 /// `the maneuvers are:` and one `name  description` line each.
