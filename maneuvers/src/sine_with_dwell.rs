@@ -746,13 +746,23 @@ impl SineWithDwell {
     ) -> SineWithDwellSeries {
         let calibration = self.calibrate(vehicle, controller, settings);
         let Some(a) = calibration.a_rad else {
+            // No A: the series cannot be run. What the calibration reached instead.
+            let reached = calibration
+                .sides
+                .iter()
+                .map(|(_, _, peak, _)| *peak)
+                .fold(f64::INFINITY, f64::min);
             return SineWithDwellSeries {
                 report: Report {
                     metrics: vec![Metric::check(
-                        "steering-wheel angle at 0.3 g (A)",
-                        f64::NAN,
-                        "deg",
-                        "the calibration reaches 0.4 g to both sides",
+                        "calibration: peak lateral acceleration, smaller side",
+                        if reached.is_finite() {
+                            reached / GRAVITY_MPS2
+                        } else {
+                            0.0
+                        },
+                        "g",
+                        "reaches the band around 0.3 g to both sides (else there is no A)",
                         false,
                     )],
                 },

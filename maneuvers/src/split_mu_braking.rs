@@ -481,6 +481,9 @@ impl Maneuver for SplitMuBraking {
                 self.stop_speed_mps, self.duration_s
             )));
         }
+        // A run that never slowed to 0.1 v0 (it spun first, or ran out of time) has no mean
+        // fully developed deceleration: left out (no NaN in a report).
+        metrics.retain(|m| m.value.is_finite());
         Report { metrics }
     }
 }

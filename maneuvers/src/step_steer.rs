@@ -20,7 +20,8 @@
 //!   (yaw rate and lateral acceleration);
 //! - peak response time: from `t50` to the first peak above the steady state (refined by a
 //!   parabola through the three samples around it); none when the response does not
-//!   overshoot before the steady-state window;
+//!   overshoot before the steady-state window (the metric, and the TB factor, are then
+//!   left out of the report);
 //! - overshoot: (peak - steady) / steady, %;
 //! - steady-state yaw-rate gain: yaw rate over steering-wheel angle, 1/s ((deg/s)/deg);
 //! - TB factor: yaw-rate peak response time times the magnitude of the steady-state
@@ -381,6 +382,9 @@ impl Maneuver for StepSteer {
         if ending != Ending::Completed {
             metrics.push(Metric::incomplete("the run lasts its full duration"));
         }
+        // A response that does not overshoot has no peak time and no TB factor: left out
+        // (no NaN in a report).
+        metrics.retain(|m| m.value.is_finite());
         Report { metrics }
     }
 }

@@ -5,7 +5,20 @@
 //!   `summary.json` and prints as a table), and [`summary::run_full`], a run with its
 //!   maneuver's whole procedure.
 //! - [`grid`]: what a benchmark runs, controllers x maneuvers x vehicles x roads x speeds.
+//! - [`runner`]: the grid's cells run in parallel, each a [`runner::RunRecord`] (an error
+//!   or a panic is a record too).
+//! - [`plot_data`]: what a run's report section plots, kept from its trace.
+//! - [`results`]: `results.json`, versioned, read back for baselines.
+//! - [`baseline`]: what changed against an earlier benchmark, regressions first.
+//! - [`matrix`]: verdicts, the summary matrix and the ranking, for the reports.
+//! - [`markdown`]: the Markdown report, `report.md`.
 #![warn(missing_docs)]
 
+pub mod baseline;
 pub mod grid;
+pub mod markdown;
+pub mod matrix;
+pub mod plot_data;
+pub mod results;
+pub mod runner;
 pub mod summary;

@@ -6,8 +6,10 @@
 //! - [`eval`]: `tire eval`, forces over a grid as CSV.
 //! - [`info`]: `tire info`, the key figures of a file.
 //! - [`compare`]: `compare`, agreement of two traces per channel (r^2, RMS, max difference).
+//! - [`bench_cmd`]: `bench`, a grid of controllers x maneuvers x conditions as a report.
 #![warn(missing_docs)]
 
+pub mod bench_cmd;
 pub mod compare;
 pub mod eval;
 pub mod grid;

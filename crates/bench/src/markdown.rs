@@ -1,0 +1,138 @@
+//! `report.md`: the report's tables in Markdown, for pasting into a pull request.
+
+use std::fmt::Write;
+
+use crate::baseline::Change;
+use crate::matrix::{condition_tables, metric, ranking, Verdict};
+use crate::results::Results;
+use crate::runner::Outcome;
+use crate::summary::format_value;
+
+/// The Markdown report of `results`, with the changes against a baseline if given.
+pub fn report(results: &Results, changes: Option<&[Change]>) -> String {
+    let mut md = String::new();
+    let runs = &results.runs;
+    let count = |v: Verdict| runs.iter().filter(|r| Verdict::of(r) == v).count();
+    let _ = writeln!(md, "# yawlab controller benchmark\n");
+    let _ = writeln!(
+        md,
+        "{} runs in {:.0} s on {} threads (yawlab {}): {} pass, {} fail, {} without a \
+         criterion, {} errors.\n",
+        runs.len(),
+        results.wall_s,
+        results.jobs,
+        results.yawlab_version,
+        count(Verdict::Pass),
+        count(Verdict::Fail),
+        count(Verdict::Info),
+        count(Verdict::Error)
+    );
+    if let Some(changes) = changes {
+        let _ = writeln!(md, "## Changes against the baseline\n");
+        if changes.is_empty() {
+            let _ = writeln!(md, "None beyond the tolerance.\n");
+        } else {
+            let _ = writeln!(
+                md,
+                "| kind | run | what | before | now |\n|---|---|---|---|---|"
+            );
+            for c in changes {
+                let _ = writeln!(
+                    md,
+                    "| {:?} | {} | {} | {} | {} |",
+                    c.kind, c.run, c.what, c.before, c.now
+                );
+            }
+            let _ = writeln!(md);
+        }
+    }
+    let _ = writeln!(
+        md,
+        "## Ranking\n\nScore: the share of a controller's judged runs (those with a criterion, \
+         and errors) that passed; ties go to fewer spins.\n"
+    );
+    let _ = writeln!(
+        md,
+        "| rank | controller | score | passed | judged | spins | errors |\n|---|---|---|---|---|---|---|"
+    );
+    for (i, r) in ranking(results).iter().enumerate() {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {:.2} | {} | {} | {} | {} |",
+            i + 1,
+            r.controller,
+            r.score,
+            r.passed,
+            r.judged,
+            r.spins,
+            r.errors
+        );
+    }
+    let _ = writeln!(md, "\n## Summary matrix\n");
+    for table in condition_tables(results) {
+        let _ = writeln!(md, "### {}\n", table.condition);
+        let _ = write!(md, "| maneuver |");
+        for c in &table.controllers {
+            let _ = write!(md, " {c} |");
+        }
+        let _ = write!(md, "\n|---|");
+        for _ in &table.controllers {
+            let _ = write!(md, "---|");
+        }
+        let _ = writeln!(md);
+        for (m, row) in table.maneuvers.iter().zip(&table.cells) {
+            let _ = write!(md, "| {m} |");
+            for cell in row {
+                let text = match cell {
+                    Some(r) => {
+                        let v = Verdict::of(r);
+                        match r.summary() {
+                            Some(s) if s.ending != "completed" && s.ending != "finished" => {
+                                format!("{} ({})", v.word(), s.ending)
+                            }
+                            _ => v.word().to_string(),
+                        }
+                    }
+                    None => "-".into(),
+                };
+                let _ = write!(md, " {text} |");
+            }
+            let _ = writeln!(md);
+        }
+        let _ = writeln!(md);
+    }
+    let _ = writeln!(
+        md,
+        "## Runs\n\n| run | verdict | ending | real-time factor | controller calls | mean call (us) | longest call (us) | QP not solved | fallbacks |\n|---|---|---|---|---|---|---|---|---|"
+    );
+    for r in runs {
+        match &r.outcome {
+            Outcome::Error { message } => {
+                let _ = writeln!(
+                    md,
+                    "| {} | error | {} | | | | | | |",
+                    r.id,
+                    message.replace('|', "/")
+                );
+            }
+            Outcome::Ran { summary } => {
+                let t = &summary.timing;
+                let opt = |v: Option<f64>| v.map(format_value).unwrap_or_default();
+                let _ = writeln!(
+                    md,
+                    "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                    r.id,
+                    Verdict::of(r).word(),
+                    summary.ending,
+                    opt(t.realtime_factor),
+                    t.controller.calls,
+                    format_value(1e6 * t.controller.mean_s),
+                    format_value(1e6 * t.controller.max_s),
+                    opt(metric(r, "QP not solved")),
+                    opt(metric(r, "fallbacks applied")),
+                );
+            }
+        }
+    }
+    md
+}

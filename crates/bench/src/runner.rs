@@ -1,0 +1,254 @@
+//! Running a grid: each cell one closed-loop run (with its maneuver's whole procedure) in
+//! parallel on a rayon pool of `jobs` threads. A cell that cannot be built (a broken file, a
+//! bad parameter) or that panics (a controller's bug) becomes an error record with its
+//! message; the rest of the grid goes on. Every run is deterministic (production sensors
+//! with seed 0), so the records do not depend on `jobs` but for wall-clock timing.
+
+use std::collections::HashMap;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use yawlab_maneuvers::ManeuverOptions;
+use yawlab_sim::{RunSettings, SensorModel};
+use yawlab_vehicle::{load_vehicle, Vehicle};
+
+use crate::grid::{Cell, Grid};
+use crate::plot_data::Plot;
+use crate::summary::{run_full, summarise, RunContext, Summary};
+
+/// How a grid is run.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Threads (0: one per core).
+    pub jobs: usize,
+    /// Where each run's `trace.csv` goes (`<folder>/runs/<cell id>/trace.csv`); `None`:
+    /// nowhere.
+    pub folder: Option<PathBuf>,
+}
+
+/// How one cell went.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum Outcome {
+    /// It was simulated (whatever its verdict).
+    Ran {
+        /// Its summary.
+        summary: Box<Summary>,
+    },
+    /// It could not be built or simulated.
+    Error {
+        /// Why.
+        message: String,
+    },
+}
+
+/// One cell's record.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// `controller/maneuver/vehicle/road/speed`.
+    pub id: String,
+    /// What was run.
+    pub cell: Cell,
+    /// How it went.
+    pub outcome: Outcome,
+    /// The trace run's signals for the report's plots (not in `results.json`).
+    #[serde(skip)]
+    pub plot: Option<Arc<Plot>>,
+}
+
+impl RunRecord {
+    /// The summary, if the cell ran.
+    pub fn summary(&self) -> Option<&Summary> {
+        match &self.outcome {
+            Outcome::Ran { summary } => Some(summary),
+            Outcome::Error { .. } => None,
+        }
+    }
+}
+
+/// Run every cell of `grid`, calling `progress` after each (from the worker threads) with
+/// the record and the number done; the records come back in the grid's order.
+pub fn run_grid(
+    grid: &Grid,
+    options: &RunOptions,
+    progress: &(dyn Fn(&RunRecord, usize) + Sync),
+) -> Result<Vec<RunRecord>, String> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.jobs)
+        .build()
+        .map_err(|e| format!("cannot start {} threads: {e}", options.jobs))?;
+    // Each vehicle loaded once (a broken file is each of its cells' error).
+    let vehicles: HashMap<String, Result<Arc<Vehicle>, String>> = grid
+        .vehicles
+        .iter()
+        .map(|v| {
+            (
+                v.clone(),
+                load_vehicle(v).map(Arc::new).map_err(|e| e.to_string()),
+            )
+        })
+        .collect();
+    let cells = grid.cells();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let records = pool.install(|| {
+        cells
+            .par_iter()
+            .map(|cell| {
+                let record = run_cell(cell, &vehicles[&cell.vehicle], options.folder.as_deref());
+                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(&record, n);
+                record
+            })
+            .collect()
+    });
+    Ok(records)
+}
+
+/// One cell: built, run, its trace written; an error or a panic is its record's message.
+pub fn run_cell(
+    cell: &Cell,
+    vehicle: &Result<Arc<Vehicle>, String>,
+    folder: Option<&Path>,
+) -> RunRecord {
+    let id = cell.id();
+    let attempt = catch_unwind(AssertUnwindSafe(|| {
+        simulate_cell(cell, vehicle, folder, &id)
+    }));
+    let (outcome, plot) = match attempt {
+        Ok(Ok((summary, plot))) => (
+            Outcome::Ran {
+                summary: Box::new(summary),
+            },
+            Some(Arc::new(plot)),
+        ),
+        Ok(Err(message)) => (Outcome::Error { message }, None),
+        Err(panic) => {
+            let text = panic
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_else(|| "(no message)".into());
+            (
+                Outcome::Error {
+                    message: format!("the run panicked: {text}"),
+                },
+                None,
+            )
+        }
+    };
+    RunRecord {
+        id,
+        cell: cell.clone(),
+        outcome,
+        plot,
+    }
+}
+
+fn simulate_cell(
+    cell: &Cell,
+    vehicle: &Result<Arc<Vehicle>, String>,
+    folder: Option<&Path>,
+    id: &str,
+) -> Result<(Summary, Plot), String> {
+    let vehicle = vehicle.as_ref().map_err(|e| e.clone())?;
+    let c = &cell.controller;
+    let config = match &c.config {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+            text.parse::<toml::Table>()
+                .map_err(|e| format!("{}: {e}", path.display()))?
+        }
+        None => toml::Table::new(),
+    };
+    let mut controller =
+        yawlab_controllers::build(&c.kind, vehicle, &config).map_err(|e| match &c.config {
+            Some(path) => format!("{}: {e}", path.display()),
+            None => e.to_string(),
+        })?;
+    let mut options = ManeuverOptions {
+        body_width_m: Some(vehicle.params().geometry.body_width_m),
+        ..ManeuverOptions::default()
+    };
+    cell.road.apply(&mut options);
+    let unknown = || format!("unknown maneuver '{}'", cell.maneuver);
+    let nominal = yawlab_maneuvers::build(&cell.maneuver, &ManeuverOptions::default())
+        .ok_or_else(unknown)?
+        .start()
+        .speed_mps
+        * 3.6;
+    options.speed_kmh = cell.speed.speed_kmh(nominal);
+    let maneuver = yawlab_maneuvers::build(&cell.maneuver, &options).ok_or_else(unknown)?;
+    let settings = RunSettings {
+        sensors: SensorModel::production(0),
+        ..RunSettings::default()
+    };
+    let result = run_full(vehicle, &*maneuver, &mut *controller, &settings, false);
+    let run_folder = folder.map(|f| f.join("runs").join(id));
+    if let Some(dir) = &run_folder {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+        let path = dir.join("trace.csv");
+        let file = std::fs::File::create(&path)
+            .map_err(|e| format!("{}: cannot create: {e}", path.display()))?;
+        result
+            .trace
+            .write_csv(std::io::BufWriter::new(file))
+            .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+    }
+    let p = vehicle.params();
+    let summary = summarise(&RunContext {
+        name: &cell.maneuver,
+        options: &options,
+        settings: &settings,
+        maneuver: &*maneuver,
+        vehicle,
+        vehicle_spec: &cell.vehicle,
+        tires: (p.tires.front.clone(), p.tires.rear.clone()),
+        tire_override: false,
+        controller: &*controller,
+        controller_config: c.config.as_ref().map(|p| p.display().to_string()),
+        result: &result,
+        // The run's folder inside the report (the same wherever the report is).
+        folder: &Path::new("runs").join(id),
+    });
+    let mut summary = summary;
+    drop_non_finite(&mut summary);
+    let plot = Plot::of(&result.trace, &maneuver.course(), vehicle);
+    Ok((summary, plot))
+}
+
+/// Leave out (with a note) any metric whose value is not finite, so that `results.json`
+/// stays valid JSON that reads back (the maneuvers already leave out what they cannot
+/// measure; this guards the controllers' statistics too).
+fn drop_non_finite(summary: &mut Summary) {
+    let mut dropped = Vec::new();
+    for list in [&mut summary.metrics, &mut summary.controller.statistics] {
+        list.retain(|m| {
+            let keep = m.value.is_finite();
+            if !keep {
+                dropped.push(m.name.clone());
+            }
+            keep
+        });
+    }
+    for name in dropped {
+        summary
+            .notes
+            .push(format!("'{name}' was not a finite number and is left out"));
+    }
+    let t = &mut summary.timing;
+    for v in [
+        &mut t.simulated_s,
+        &mut t.wall_s,
+        &mut t.controller.mean_s,
+        &mut t.controller.max_s,
+    ] {
+        if !v.is_finite() {
+            *v = 0.0;
+        }
+    }
+}

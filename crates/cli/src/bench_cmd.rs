@@ -1,0 +1,236 @@
+//! The `bench` command: a grid of controllers x maneuvers x conditions run in parallel
+//! ([`yawlab_bench::runner`]), written as a report into `--out`: `results.json`,
+//! `report.md`, and each run's `runs/<id>/trace.csv`.
+//!
+//! Exit status: 0 when the grid ran and the report was written (failing criteria and runs
+//! that could not be simulated are results, shown in the report); 1 when a file cannot be
+//! read or written; 2 for a usage error (an unknown name, listed with the valid ones); 3
+//! with `--baseline` when a run's pass turned into a fail, or a run into an error.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use anyhow::Context;
+use clap::Parser;
+use yawlab_bench::baseline::{compare, ChangeKind};
+use yawlab_bench::grid::{parse_roads, parse_speeds, ControllerEntry, Grid, GridError};
+use yawlab_bench::matrix::Verdict;
+use yawlab_bench::results::Results;
+use yawlab_bench::runner::{run_grid, RunOptions, RunRecord};
+
+/// The command line.
+#[derive(Debug, Parser)]
+#[command(
+    name = "bench",
+    about = "Run every controller on every maneuver under each condition and write a report",
+    long_about = "Run a grid of stability controllers x maneuvers x vehicles x roads x speeds \
+        in parallel and write a report into --out: results.json (every metric of every run), \
+        report.md (the summary matrix, the ranking, each run's controller cost) and each \
+        run's runs/<id>/trace.csv. The default grid is every controller on every maneuver \
+        of the catalogue, for each preset vehicle, on the dry, wet and snow roads at the \
+        standard's speed; --quick is a small one.",
+    after_help = "Examples:\n  bench --quick\n  bench --controllers none,pid --maneuvers \
+        lane_change,sine_with_dwell --roads dry,snow --jobs 2\n  bench --grid grid.toml --out \
+        report/ --baseline old/results.json\n\nExit status: 0 report written; 1 a file \
+        could not be read or written; 2 usage error; 3 with --baseline, a pass turned into \
+        a fail"
+)]
+pub struct Cli {
+    /// Controllers, comma-separated registry names (none, pid, lqr, mpc).
+    #[arg(long, value_delimiter = ',')]
+    pub controllers: Option<Vec<String>>,
+    /// Maneuvers, comma-separated catalogue names.
+    #[arg(long, value_delimiter = ',')]
+    pub maneuvers: Option<Vec<String>>,
+    /// Vehicles, comma-separated presets or vehicle files.
+    #[arg(long, value_delimiter = ',')]
+    pub vehicles: Option<Vec<String>>,
+    /// Roads, comma-separated: dry (mu 1.0), wet (0.6), snow (0.3), split_mu (1.0 / 0.3).
+    #[arg(long, value_delimiter = ',')]
+    pub roads: Option<Vec<String>>,
+    /// Speeds, comma-separated: nominal (the standard's), near_limit (1.25 times it).
+    #[arg(long, value_delimiter = ',')]
+    pub speeds: Option<Vec<String>>,
+    /// A saved grid (TOML); the list options above override its lists.
+    #[arg(long)]
+    pub grid: Option<PathBuf>,
+    /// The small grid: none and pid on the lane change and the sine with dwell, seed car,
+    /// dry and wet.
+    #[arg(long)]
+    pub quick: bool,
+    /// Output folder.
+    #[arg(long, default_value = "report")]
+    pub out: PathBuf,
+    /// Threads (default: one per core).
+    #[arg(long, default_value_t = 0)]
+    pub jobs: usize,
+    /// An earlier results.json to compare with.
+    #[arg(long)]
+    pub baseline: Option<PathBuf>,
+}
+
+/// Why the command failed, with its exit status.
+#[derive(Debug)]
+pub struct CmdError {
+    /// 1, 2 or 3 (see the module doc).
+    pub code: u8,
+    /// What went wrong.
+    pub message: String,
+}
+
+fn usage(e: impl std::fmt::Display) -> CmdError {
+    CmdError {
+        code: 2,
+        message: e.to_string(),
+    }
+}
+
+fn failed(e: anyhow::Error) -> CmdError {
+    CmdError {
+        code: 1,
+        message: crate::error_message(&e),
+    }
+}
+
+/// The grid the command line asks for.
+pub fn grid_of(cli: &Cli) -> Result<Grid, CmdError> {
+    let base = if cli.quick {
+        Grid::quick()
+    } else {
+        Grid::full()
+    };
+    let mut grid = match &cli.grid {
+        Some(path) => Grid::from_file(path, base).map_err(|e| match e {
+            GridError::Read { .. } | GridError::Parse { .. } => CmdError {
+                code: 1,
+                message: e.to_string(),
+            },
+            e => usage(e),
+        })?,
+        None => base,
+    };
+    if let Some(c) = &cli.controllers {
+        grid.controllers = c.iter().map(|n| ControllerEntry::named(n)).collect();
+    }
+    if let Some(m) = &cli.maneuvers {
+        grid.maneuvers = m.clone();
+    }
+    if let Some(v) = &cli.vehicles {
+        grid.vehicles = v.clone();
+    }
+    if let Some(r) = &cli.roads {
+        grid.roads = parse_roads(r).map_err(usage)?;
+    }
+    if let Some(s) = &cli.speeds {
+        grid.speeds = parse_speeds(s).map_err(usage)?;
+    }
+    grid.check().map_err(usage)?;
+    Ok(grid)
+}
+
+/// Run the command; progress goes to `log` (a bar on a terminal, a line per run otherwise).
+pub fn run(cli: &Cli, log: &mut (dyn Write + Send)) -> Result<(), CmdError> {
+    let grid = grid_of(cli)?;
+    let baseline = match &cli.baseline {
+        Some(path) => Some(Results::read(path).map_err(|e| failed(e.into()))?),
+        None => None,
+    };
+    std::fs::create_dir_all(&cli.out)
+        .with_context(|| format!("{}: cannot create the output folder", cli.out.display()))
+        .map_err(failed)?;
+    let total = grid.cells().len();
+    let jobs = if cli.jobs == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        cli.jobs
+    };
+    let started = Instant::now();
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new(total as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta} {msg}",
+            )
+            .expect("a valid template"),
+        );
+        bar
+    });
+    let log = Mutex::new(log);
+    let progress = |record: &RunRecord, done: usize| {
+        let verdict = Verdict::of(record).word();
+        match &bar {
+            Some(bar) => {
+                bar.set_position(done as u64);
+                bar.set_message(format!("{} {verdict}", record.id));
+            }
+            None => {
+                let mut log = log.lock().expect("the log");
+                let _ = writeln!(
+                    log,
+                    "[{done}/{total}] {} {verdict} ({:.0} s)",
+                    record.id,
+                    started.elapsed().as_secs_f64()
+                );
+            }
+        }
+    };
+    let options = RunOptions {
+        jobs,
+        folder: Some(cli.out.clone()),
+    };
+    let records = run_grid(&grid, &options, &progress).map_err(|e| failed(anyhow::anyhow!(e)))?;
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    let results = Results::new(grid, records, started.elapsed().as_secs_f64(), jobs);
+    let changes = baseline.as_ref().map(|b| compare(b, &results));
+    write(&cli.out.join("results.json"), &results.to_json())?;
+    let md = yawlab_bench::markdown::report(&results, changes.as_ref().map(|c| &c.0[..]));
+    write(&cli.out.join("report.md"), &md)?;
+    let log = log.into_inner().expect("the log");
+    let _ = writeln!(
+        log,
+        "{} runs in {:.0} s; report in {}",
+        results.runs.len(),
+        results.wall_s,
+        cli.out.display()
+    );
+    if let Some((changes, unmatched)) = &changes {
+        let regressions = changes
+            .iter()
+            .filter(|c| c.kind == ChangeKind::Regression)
+            .count();
+        let worse = changes
+            .iter()
+            .filter(|c| c.kind == ChangeKind::Worse)
+            .count();
+        let _ = writeln!(
+            log,
+            "against the baseline: {regressions} regressions, {worse} metrics worse, {} runs \
+             in only one of the two",
+            unmatched.len()
+        );
+        for c in changes.iter().filter(|c| c.kind != ChangeKind::Better) {
+            let _ = writeln!(
+                log,
+                "  {:?}: {} {}: {} -> {}",
+                c.kind, c.run, c.what, c.before, c.now
+            );
+        }
+        if regressions > 0 {
+            return Err(CmdError {
+                code: 3,
+                message: format!("{regressions} runs regressed against the baseline"),
+            });
+        }
+    }
+    Ok(())
+}
+
+fn write(path: &Path, text: &str) -> Result<(), CmdError> {
+    std::fs::write(path, text)
+        .with_context(|| format!("{}: cannot write", path.display()))
+        .map_err(failed)
+}

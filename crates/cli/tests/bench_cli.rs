@@ -1,0 +1,181 @@
+//! End-to-end tests of the `bench` binary: a small grid (2 controllers x 2 maneuvers x 2
+//! roads) gives its report files, the same results whatever `--jobs`, error cells for runs
+//! that cannot be built, and `--baseline` exit codes.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use yawlab_bench::results::Results;
+use yawlab_bench::runner::Outcome;
+
+const SMALL: [&str; 6] = [
+    "--controllers",
+    "none,pid",
+    "--maneuvers",
+    "lane_change,step_steer",
+    "--roads",
+    "dry,snow",
+];
+
+fn bench(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_bench"))
+        .args(args)
+        .output()
+        .expect("run the bench binary")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh folder of this test binary's temporary space.
+fn tmp(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("bench_cli")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The small grid into `out` with `jobs` threads; must succeed.
+fn small(out: &Path, jobs: &str, extra: &[&str]) -> Output {
+    let out_s = out.to_str().unwrap();
+    let mut args: Vec<&str> = SMALL.to_vec();
+    args.extend(["--vehicles", "seed_car", "--out", out_s, "--jobs", jobs]);
+    args.extend(extra);
+    bench(&args)
+}
+
+#[test]
+fn a_small_grid_writes_its_report_the_same_whatever_the_jobs() {
+    let (one, two) = (tmp("jobs1"), tmp("jobs2"));
+    for (dir, jobs) in [(&one, "1"), (&two, "2")] {
+        let o = small(dir, jobs, &[]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        // Not a terminal: a plain line per run.
+        assert_eq!(stderr(&o).matches("] ").count(), 8, "{}", stderr(&o));
+    }
+    let a = Results::read(&one.join("results.json")).unwrap();
+    let b = Results::read(&two.join("results.json")).unwrap();
+    assert_eq!(a.runs.len(), 8);
+    assert_eq!((a.jobs, b.jobs), (1, 2));
+    assert_eq!(a.without_timing(), b.without_timing());
+    // Every run simulated, with its trace.
+    for run in &a.runs {
+        assert!(matches!(run.outcome, Outcome::Ran { .. }), "{}", run.id);
+        let csv = one.join("runs").join(&run.id).join("trace.csv");
+        assert!(csv.metadata().unwrap().len() > 10_000, "{}", csv.display());
+    }
+    // The JSON round-trips.
+    let text = std::fs::read_to_string(one.join("results.json")).unwrap();
+    let back: Results = serde_json::from_str(&text).unwrap();
+    assert_eq!(back.to_json(), text);
+    // The Markdown has the matrix: a table per condition with a row per maneuver.
+    let md = std::fs::read_to_string(one.join("report.md")).unwrap();
+    for heading in [
+        "### seed_car, dry, nominal",
+        "### seed_car, snow, nominal",
+        "## Ranking",
+    ] {
+        assert!(md.contains(heading), "{heading}\n{md}");
+    }
+    assert!(md.contains("| maneuver | none | pid |"), "{md}");
+    assert!(md.contains("| lane_change | pass | pass |"), "{md}");
+}
+
+#[test]
+fn a_run_that_cannot_be_built_is_an_error_cell_and_the_rest_goes_on() {
+    let dir = tmp("error_cell");
+    let grid = dir.join("grid.toml");
+    std::fs::write(
+        &grid,
+        "controllers = [\"none\"]\nmaneuvers = [\"step_steer\"]\nvehicles = [\"seed_car\"]\n\
+         roads = [\"dry\"]\n[[controller]]\nlabel = \"broken\"\nkind = \"pid\"\n\
+         config = \"missing.toml\"\n",
+    )
+    .unwrap();
+    let out = dir.join("report");
+    let o = bench(&[
+        "--grid",
+        grid.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r = Results::read(&out.join("results.json")).unwrap();
+    assert_eq!(r.runs.len(), 2);
+    assert!(matches!(r.runs[0].outcome, Outcome::Ran { .. }));
+    match &r.runs[1].outcome {
+        Outcome::Error { message } => assert!(message.contains("missing.toml"), "{message}"),
+        other => panic!("{other:?}"),
+    }
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("| step_steer | pass | error |"), "{md}");
+}
+
+#[test]
+fn the_baseline_gates_on_a_pass_that_turned_into_a_fail() {
+    let dir = tmp("baseline");
+    let first = dir.join("first");
+    let o = small(&first, "2", &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let results = first.join("results.json");
+    // Against itself: nothing changed, exit 0.
+    let again = dir.join("again");
+    let o = small(&again, "2", &["--baseline", results.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("0 regressions"), "{}", stderr(&o));
+    // A doctored baseline where a failing run passed: a regression, exit 3, named.
+    let mut doctored = Results::read(&results).unwrap();
+    let failing = doctored
+        .runs
+        .iter_mut()
+        .find_map(|r| match &mut r.outcome {
+            Outcome::Ran { summary } if summary.passed == Some(false) => {
+                summary.passed = Some(true);
+                Some(r.id.clone())
+            }
+            _ => None,
+        })
+        .expect("the small grid has a failing run (the passive car on snow)");
+    let path = dir.join("doctored.json");
+    std::fs::write(&path, doctored.to_json()).unwrap();
+    let o = small(
+        &dir.join("now"),
+        "2",
+        &["--baseline", path.to_str().unwrap()],
+    );
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(&format!("Regression: {failing} verdict: pass -> fail")),
+        "{}",
+        stderr(&o)
+    );
+    let md = std::fs::read_to_string(dir.join("now").join("report.md")).unwrap();
+    assert!(md.contains("## Changes against the baseline"), "{md}");
+    // A file that is not a results file: exit 1, named.
+    std::fs::write(&path, "{}").unwrap();
+    let o = small(
+        &dir.join("bad"),
+        "2",
+        &["--baseline", path.to_str().unwrap()],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("doctored.json"), "{}", stderr(&o));
+}
+
+#[test]
+fn unknown_names_are_usage_errors_with_the_valid_ones() {
+    let o = bench(&[
+        "--controllers",
+        "nope",
+        "--out",
+        tmp("usage").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("unknown controller 'nope'") && stderr(&o).contains("pid"));
+    let o = bench(&["--roads", "ice", "--out", tmp("usage2").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("snow"), "{}", stderr(&o));
+}
