@@ -12,13 +12,16 @@
 //! - [`baseline`]: what changed against an earlier benchmark, regressions first.
 //! - [`matrix`]: verdicts, the summary matrix and the ranking, for the reports.
 //! - [`markdown`]: the Markdown report, `report.md`.
+//! - [`html`]: the page, `index.html`, with [`svg`] plots.
 #![warn(missing_docs)]
 
 pub mod baseline;
 pub mod grid;
+pub mod html;
 pub mod markdown;
 pub mod matrix;
 pub mod plot_data;
 pub mod results;
 pub mod runner;
 pub mod summary;
+pub mod svg;

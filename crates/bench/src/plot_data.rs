@@ -1,11 +1,12 @@
 //! What a run's report section plots, kept from its trace: a few channels at most
 //! [`MAX_POINTS`] samples (every n-th sample of the trace), the course, the car's size.
 
+use yawlab_maneuvers::pulse_steer::FrequencyPoint;
 use yawlab_sim::{Course, Trace};
 use yawlab_vehicle::Vehicle;
 
 /// Most samples kept per channel.
-pub const MAX_POINTS: usize = 800;
+pub const MAX_POINTS: usize = 400;
 
 /// The plotted signals of one run (SI units, as in the trace).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -36,6 +37,8 @@ pub struct Plot {
     pub course: Course,
     /// Body length and width, m.
     pub body_m: (f64, f64),
+    /// The pulse steer's measured frequency response (empty for other maneuvers).
+    pub frequency_response: Vec<FrequencyPoint>,
 }
 
 const WHEELS: [&str; 4] = ["fl", "fr", "rl", "rr"];
@@ -104,6 +107,7 @@ impl Plot {
             friction_use,
             course: course.clone(),
             body_m: (g.body_length_m, g.body_width_m),
+            frequency_response: Vec::new(),
         }
     }
 }

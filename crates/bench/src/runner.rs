@@ -217,7 +217,13 @@ fn simulate_cell(
     });
     let mut summary = summary;
     drop_non_finite(&mut summary);
-    let plot = Plot::of(&result.trace, &maneuver.course(), vehicle);
+    let mut plot = Plot::of(&result.trace, &maneuver.course(), vehicle);
+    if cell.maneuver == "pulse_steer" {
+        let pulse = yawlab_maneuvers::pulse_steer::PulseSteer::new(&options);
+        if let Some(r) = pulse.response(&result.trace) {
+            plot.frequency_response = r.points;
+        }
+    }
     Ok((summary, plot))
 }
 

@@ -1,6 +1,6 @@
 //! The `bench` command: a grid of controllers x maneuvers x conditions run in parallel
-//! ([`yawlab_bench::runner`]), written as a report into `--out`: `results.json`,
-//! `report.md`, and each run's `runs/<id>/trace.csv`.
+//! ([`yawlab_bench::runner`]), written as a report into `--out`: `index.html` (the page,
+//! with plots), `report.md`, `results.json`, and each run's `runs/<id>/trace.csv`.
 //!
 //! Exit status: 0 when the grid ran and the report was written (failing criteria and runs
 //! that could not be simulated are results, shown in the report); 1 when a file cannot be
@@ -26,9 +26,10 @@ use yawlab_bench::runner::{run_grid, RunOptions, RunRecord};
     name = "bench",
     about = "Run every controller on every maneuver under each condition and write a report",
     long_about = "Run a grid of stability controllers x maneuvers x vehicles x roads x speeds \
-        in parallel and write a report into --out: results.json (every metric of every run), \
-        report.md (the summary matrix, the ranking, each run's controller cost) and each \
-        run's runs/<id>/trace.csv. The default grid is every controller on every maneuver \
+        in parallel and write a report into --out: index.html (the summary matrix, the ranking \
+        and each run's metrics, controller cost and plots, in one self-contained page), \
+        report.md (the same tables in Markdown), results.json (every metric of every run) \
+        and each run's runs/<id>/trace.csv. The default grid is every controller on every maneuver \
         of the catalogue, for each preset vehicle, on the dry, wet and snow roads at the \
         standard's speed; --quick is a small one.",
     after_help = "Examples:\n  bench --quick\n  bench --controllers none,pid --maneuvers \
@@ -189,6 +190,8 @@ pub fn run(cli: &Cli, log: &mut (dyn Write + Send)) -> Result<(), CmdError> {
     write(&cli.out.join("results.json"), &results.to_json())?;
     let md = yawlab_bench::markdown::report(&results, changes.as_ref().map(|c| &c.0[..]));
     write(&cli.out.join("report.md"), &md)?;
+    let html = yawlab_bench::html::page(&results, changes.as_ref().map(|c| &c.0[..]));
+    write(&cli.out.join("index.html"), &html)?;
     let log = log.into_inner().expect("the log");
     let _ = writeln!(
         log,

@@ -82,6 +82,61 @@ fn a_small_grid_writes_its_report_the_same_whatever_the_jobs() {
     }
     assert!(md.contains("| maneuver | none | pid |"), "{md}");
     assert!(md.contains("| lane_change | pass | pass |"), "{md}");
+    check_html(&one, &a);
+}
+
+/// `index.html` parses as XML; its matrix has a coloured, linked cell per run, each link
+/// leads to that run's section, and each section has its plots as SVG elements.
+fn check_html(dir: &Path, results: &Results) {
+    let text = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    let doc = roxmltree::Document::parse_with_options(
+        &text,
+        roxmltree::ParsingOptions {
+            allow_dtd: true,
+            ..roxmltree::ParsingOptions::default()
+        },
+    )
+    .expect("index.html is well-formed");
+    let cells: Vec<roxmltree::Node> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("td") && n.attribute("class").is_some())
+        .filter(|n| {
+            n.ancestors()
+                .any(|a| a.attribute("class") == Some("matrix"))
+        })
+        .collect();
+    assert_eq!(cells.len(), results.runs.len());
+    for cell in &cells {
+        let class = cell.attribute("class").unwrap();
+        assert!(
+            ["pass", "fail", "error", "info"].contains(&class),
+            "{class}"
+        );
+        let link = cell.first_element_child().unwrap();
+        let target = link.attribute("href").unwrap().trim_start_matches('#');
+        let section = doc
+            .descendants()
+            .find(|n| n.attribute("id") == Some(target))
+            .unwrap_or_else(|| panic!("no section {target}"));
+        // Six plots per run: trajectory, yaw rate, sideslip, steering, torques, friction.
+        let svgs = section
+            .descendants()
+            .filter(|n| n.has_tag_name("svg"))
+            .count();
+        assert_eq!(svgs, 6, "{target}");
+        // Every plot has labelled axes with units.
+        for svg in section.descendants().filter(|n| n.has_tag_name("svg")) {
+            let labels: Vec<&str> = svg
+                .descendants()
+                .filter(|n| n.attribute("class") == Some("axis"))
+                .filter_map(|n| n.text())
+                .collect();
+            assert_eq!(labels.len(), 2, "{target}");
+            assert!(labels.iter().all(|l| l.contains('(')), "{labels:?}");
+        }
+    }
+    // The passive car on snow fails the lane change: a red cell in the snow table.
+    assert!(cells.iter().any(|c| c.attribute("class") == Some("fail")));
 }
 
 #[test]
