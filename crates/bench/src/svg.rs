@@ -333,14 +333,12 @@ pub fn ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         .map(|m| m * mag)
         .find(|s| *s >= raw)
         .unwrap_or(10.0 * mag);
-    let first = (lo / step).ceil() * step;
-    let mut out = Vec::new();
-    let mut t = first;
-    while t <= hi + 1e-9 * span && out.len() < 50 {
-        out.push(if t.abs() < 1e-12 * span { 0.0 } else { t });
-        t += step;
-    }
-    out
+    // Whole multiples of the step (a little slack for the division's rounding).
+    let first = (lo / step - 1e-9).ceil() as i64;
+    let last = (hi / step + 1e-9).floor() as i64;
+    (first..=last.min(first + 50))
+        .map(|k| k as f64 * step)
+        .collect()
 }
 
 fn tick_label(v: f64) -> String {
@@ -378,7 +376,11 @@ mod tests {
     #[test]
     fn ticks_are_round_and_cover_the_range() {
         assert_eq!(ticks(0.0, 10.0, 5), [0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
-        assert_eq!(ticks(-0.3, 0.3, 6), [-0.3, -0.2, -0.1, 0.0, 0.1, 0.2, 0.3]);
+        let t = ticks(-0.3, 0.3, 6);
+        let want = [-0.3, -0.2, -0.1, 0.0, 0.1, 0.2, 0.3];
+        assert_eq!(t.len(), want.len(), "{t:?}");
+        assert!(t.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12), "{t:?}");
+        assert_eq!(tick_label(t[6]), "0.3");
         let t = ticks(3.7, 1234.0, 6);
         assert!(t[0] >= 3.7 && *t.last().unwrap() <= 1234.0 && t.len() >= 4);
     }
