@@ -355,6 +355,114 @@ fn write_metrics(metrics: &[Metric], out: &mut dyn Write) -> io::Result<()> {
     if metrics.is_empty() {
         return writeln!(out, "{:<KEY$} (the maneuver reports none)", "metrics");
     }
+    // A multi-run procedure's runs (metrics named `<run>: <quantity>`) as one row per run.
+    let (rows_of_runs, rest) = runs_table(metrics);
+    write_metric_rows(&rest.iter().copied().cloned().collect::<Vec<_>>(), out)?;
+    if let Some(table) = rows_of_runs {
+        writeln!(out)?;
+        out.write_all(table.as_bytes())?;
+    }
+    Ok(())
+}
+
+/// The runs of a multi-run procedure as one table, a row per run and a column per quantity
+/// (each cell its value, with FAIL when that run failed it), and the metrics that are not
+/// part of it. A run is a prefix `<run>: ` shared by two or more metrics (the trace run's
+/// `trace run: ` excepted); there is a table when two or more runs share a quantity.
+pub fn runs_table(metrics: &[Metric]) -> (Option<String>, Vec<&Metric>) {
+    let split = |m: &Metric| -> Option<(String, String)> {
+        let (run, quantity) = m.name.split_once(": ")?;
+        (run != "trace run").then(|| (run.to_string(), quantity.to_string()))
+    };
+    let mut runs: Vec<String> = Vec::new();
+    let mut columns: Vec<(String, String)> = Vec::new();
+    for m in metrics {
+        if let Some((run, quantity)) = split(m) {
+            if !runs.contains(&run) {
+                runs.push(run);
+            }
+            if !columns.iter().any(|(q, _)| *q == quantity) {
+                columns.push((quantity, m.unit.clone()));
+            }
+        }
+    }
+    let count = |run: &str| {
+        metrics
+            .iter()
+            .filter(|m| split(m).is_some_and(|(r, _)| r == run))
+            .count()
+    };
+    runs.retain(|r| count(r) >= 2);
+    if runs.len() < 2 {
+        return (None, metrics.iter().collect());
+    }
+    let rest: Vec<&Metric> = metrics
+        .iter()
+        .filter(|m| split(m).is_none_or(|(r, _)| !runs.contains(&r)))
+        .collect();
+    let header: Vec<String> = std::iter::once("run".to_string())
+        .chain(columns.iter().map(|(q, u)| {
+            if u.is_empty() {
+                q.clone()
+            } else {
+                format!("{q} ({u})")
+            }
+        }))
+        .collect();
+    let rows: Vec<Vec<String>> = runs
+        .iter()
+        .map(|run| {
+            std::iter::once(run.clone())
+                .chain(columns.iter().map(|(q, _)| {
+                    metrics
+                        .iter()
+                        .find(|m| split(m).is_some_and(|(r, x)| &r == run && &x == q))
+                        .map(|m| match m.pass {
+                            Some(false) => format!("{} FAIL", format_value(m.value)),
+                            _ => format_value(m.value),
+                        })
+                        .unwrap_or_else(|| "-".into())
+                }))
+                .collect()
+        })
+        .collect();
+    let mut width: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
+    for row in &rows {
+        for (w, cell) in width.iter_mut().zip(row) {
+            *w = (*w).max(cell.chars().count());
+        }
+    }
+    let mut text = String::new();
+    let line = |text: &mut String, cells: &[String]| {
+        let parts: Vec<String> = cells
+            .iter()
+            .zip(&width)
+            .enumerate()
+            .map(|(i, (c, w))| {
+                if i == 0 {
+                    format!("{c:<w$}")
+                } else {
+                    format!("{c:>w$}")
+                }
+            })
+            .collect();
+        text.push_str(parts.join("  ").trim_end());
+        text.push('\n');
+    };
+    line(&mut text, &header);
+    text.push_str(&"-".repeat(width.iter().sum::<usize>() + 2 * (width.len() - 1)));
+    text.push('\n');
+    for row in &rows {
+        line(&mut text, row);
+    }
+    (Some(text), rest)
+}
+
+/// The metrics as rows: name, value, unit, result, criterion.
+fn write_metric_rows(metrics: &[Metric], out: &mut dyn Write) -> io::Result<()> {
+    if metrics.is_empty() {
+        return Ok(());
+    }
     let header = ["metric", "value", "unit", "result", "criterion"];
     let rows: Vec<[String; 5]> = metrics
         .iter()
@@ -592,13 +700,42 @@ mod tests {
     }
 
     #[test]
+    fn a_procedures_runs_are_one_row_each() {
+        let metrics = [
+            Metric::check("worst ratio", 30.0, "%", "<= 35 %", true),
+            Metric::check("L 1.5 A: ratio", 10.0, "%", "<= 35 %", true),
+            Metric::info("L 1.5 A: displacement", 1.2, "m"),
+            Metric::check("R 1.5 A: ratio", 40.0, "%", "<= 35 %", false),
+            Metric::info("R 1.5 A: displacement", 1.3, "m"),
+            Metric::info("trace run: peak", 3.0, "deg"),
+        ];
+        let (table, rest) = runs_table(&metrics);
+        let table = table.unwrap();
+        let lines: Vec<&str> = table.lines().collect();
+        assert_eq!(lines.len(), 4, "{table}");
+        assert!(
+            lines[0].starts_with("run") && lines[0].contains("ratio (%)"),
+            "{table}"
+        );
+        assert!(
+            lines[2].starts_with("L 1.5 A") && lines[2].ends_with("1.200"),
+            "{table}"
+        );
+        assert!(lines[3].contains("40 FAIL"), "{table}");
+        let names: Vec<&str> = rest.iter().map(|m| m.name.as_str()).collect();
+        assert_eq!(names, ["worst ratio", "trace run: peak"]);
+        // One run is no table.
+        assert!(runs_table(&metrics[..3]).0.is_none());
+    }
+
+    #[test]
     fn metric_columns_line_up() {
         let metrics = [
             Metric::check("peak yaw rate", 0.4321, "rad/s", "<= 0.5 rad/s", true),
             Metric::info("time", 12.0, "s"),
         ];
         let mut out = Vec::new();
-        write_metrics(&metrics, &mut out).unwrap();
+        write_metric_rows(&metrics, &mut out).unwrap();
         let text = String::from_utf8(out).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), 4, "{text}");

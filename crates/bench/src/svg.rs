@@ -6,9 +6,9 @@ use std::fmt::Write;
 
 /// Plot size, px.
 const WIDTH: f64 = 560.0;
-const HEIGHT: f64 = 250.0;
+const HEIGHT: f64 = 264.0;
 /// Margins: left, right, top, bottom, px.
-const MARGIN: (f64, f64, f64, f64) = (62.0, 16.0, 26.0, 44.0);
+const MARGIN: (f64, f64, f64, f64) = (62.0, 16.0, 40.0, 44.0);
 
 /// Line colours, in series order (colour-blind-safe, after Okabe and Ito).
 pub const COLOURS: [&str; 6] = [
@@ -181,7 +181,7 @@ impl Plot {
         );
         let _ = write!(
             s,
-            r#"<text x="{}" y="16" class="title">{}</text>"#,
+            r#"<text x="{}" y="15" class="title">{}</text>"#,
             ml,
             escape(&self.title)
         );
@@ -245,10 +245,15 @@ impl Plot {
             let y = sy(l.y);
             let _ = write!(
                 s,
-                r##"<line x1="{ml}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#c00" stroke-dasharray="6 3"/><text x="{:.1}" y="{:.1}" class="limit" text-anchor="end">{}</text>"##,
+                r##"<line x1="{ml}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#c00" stroke-dasharray="6 3"/><text x="{:.1}" y="{:.1}" class="limit">{}</text>"##,
                 ml + pw,
-                ml + pw - 4.0,
-                y - 3.0,
+                ml + 4.0,
+                // Above the line, or below it when it runs along the top of the frame.
+                if y - 3.0 < mt + 12.0 {
+                    y + 12.0
+                } else {
+                    y - 3.0
+                },
                 escape(&l.label)
             );
         }
@@ -297,23 +302,35 @@ impl Plot {
             }
         }
         s.push_str("</g>");
-        // Legend, top right inside the plot.
-        let mut ly = mt + 14.0;
+        // Legend: one row between the title and the plot, entries after one another.
+        let mut lx = ml;
         for (i, series) in self.series.iter().enumerate() {
             let colour = COLOURS[i % COLOURS.len()];
-            let lx = ml + pw - 150.0;
+            let ly = mt - 8.0;
+            let mark = if series.points {
+                format!(
+                    r#"<circle cx="{:.1}" cy="{ly:.1}" r="3" fill="{colour}"/>"#,
+                    lx + 8.0
+                )
+            } else {
+                let dash = if series.dashed {
+                    r#" stroke-dasharray="5 3""#
+                } else {
+                    ""
+                };
+                format!(
+                    r#"<line x1="{lx:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{colour}" stroke-width="2"{dash}/>"#,
+                    lx + 16.0
+                )
+            };
             let _ = write!(
                 s,
-                r##"<rect x="{:.1}" y="{:.1}" width="146" height="14" fill="#fff" fill-opacity="0.8"/><line x1="{:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{colour}" stroke-width="2"/><text x="{:.1}" y="{:.1}" class="legend">{}</text>"##,
-                lx - 2.0,
-                ly - 10.0,
-                lx,
-                lx + 16.0,
+                r#"{mark}<text x="{:.1}" y="{:.1}" class="legend">{}</text>"#,
                 lx + 20.0,
-                ly + 4.0,
+                ly + 3.5,
                 escape(&series.label)
             );
-            ly += 15.0;
+            lx += 30.0 + 5.6 * series.label.chars().count() as f64;
         }
         s.push_str("</svg>");
         s
@@ -379,7 +396,10 @@ mod tests {
         let t = ticks(-0.3, 0.3, 6);
         let want = [-0.3, -0.2, -0.1, 0.0, 0.1, 0.2, 0.3];
         assert_eq!(t.len(), want.len(), "{t:?}");
-        assert!(t.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12), "{t:?}");
+        assert!(
+            t.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12),
+            "{t:?}"
+        );
         assert_eq!(tick_label(t[6]), "0.3");
         let t = ticks(3.7, 1234.0, 6);
         assert!(t[0] >= 3.7 && *t.last().unwrap() <= 1234.0 && t.len() >= 4);
