@@ -177,7 +177,7 @@ fn run_section(h: &mut String, r: &RunRecord) {
     let t = &summary.timing;
     let _ = write!(
         h,
-        "<table><tr><th>controller calls</th><th>mean call</th><th>longest call</th><th>real-time factor</th>"
+        "<table><tr><th>controller calls</th><th>median call</th><th>p99 call</th><th>longest call</th><th>real-time factor</th>"
     );
     let solver = [
         "QP solves",
@@ -196,9 +196,10 @@ fn run_section(h: &mut String, r: &RunRecord) {
     }
     let _ = write!(
         h,
-        "</tr><tr><td class=\"num\">{}</td><td class=\"num\">{} us</td><td class=\"num\">{} us</td><td class=\"num\">{}</td>",
+        "</tr><tr><td class=\"num\">{}</td><td class=\"num\">{} us</td><td class=\"num\">{} us</td><td class=\"num\">{} us</td><td class=\"num\">{}</td>",
         t.controller.calls,
-        format_value(1e6 * t.controller.mean_s),
+        format_value(1e6 * t.controller.median_s),
+        format_value(1e6 * t.controller.p99_s),
         format_value(1e6 * t.controller.max_s),
         t.realtime_factor.map(format_value).unwrap_or_else(|| "-".into())
     );

@@ -103,14 +103,14 @@ pub fn report(results: &Results, changes: Option<&[Change]>) -> String {
     }
     let _ = writeln!(
         md,
-        "## Runs\n\n| run | verdict | ending | real-time factor | controller calls | mean call (us) | longest call (us) | QP not solved | fallbacks |\n|---|---|---|---|---|---|---|---|---|"
+        "## Runs\n\n| run | verdict | ending | real-time factor | controller calls | median call (us) | p99 call (us) | longest call (us) | QP iterations, mean | QP not solved | fallbacks |\n|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for r in runs {
         match &r.outcome {
             Outcome::Error { message } => {
                 let _ = writeln!(
                     md,
-                    "| {} | error | {} | | | | | | |",
+                    "| {} | error | {} | | | | | | | | |",
                     r.id,
                     message.replace('|', "/")
                 );
@@ -120,14 +120,16 @@ pub fn report(results: &Results, changes: Option<&[Change]>) -> String {
                 let opt = |v: Option<f64>| v.map(format_value).unwrap_or_default();
                 let _ = writeln!(
                     md,
-                    "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                    "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                     r.id,
                     Verdict::of(r).word(),
                     summary.ending,
                     opt(t.realtime_factor),
                     t.controller.calls,
-                    format_value(1e6 * t.controller.mean_s),
+                    format_value(1e6 * t.controller.median_s),
+                    format_value(1e6 * t.controller.p99_s),
                     format_value(1e6 * t.controller.max_s),
+                    opt(metric(r, "solver iterations, mean")),
                     opt(metric(r, "QP not solved")),
                     opt(metric(r, "fallbacks applied")),
                 );

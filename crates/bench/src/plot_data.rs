@@ -6,7 +6,7 @@ use yawlab_sim::{Course, Trace};
 use yawlab_vehicle::Vehicle;
 
 /// Most samples kept per channel.
-pub const MAX_POINTS: usize = 400;
+pub const MAX_POINTS: usize = 250;
 
 /// The plotted signals of one run (SI units, as in the trace).
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -252,6 +252,8 @@ fn drop_non_finite(summary: &mut Summary) {
         &mut t.wall_s,
         &mut t.controller.mean_s,
         &mut t.controller.max_s,
+        &mut t.controller.median_s,
+        &mut t.controller.p99_s,
     ] {
         if !v.is_finite() {
             *v = 0.0;

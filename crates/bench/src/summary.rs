@@ -317,9 +317,11 @@ pub fn write_table(s: &Summary, out: &mut dyn Write) -> io::Result<()> {
         out,
         "ctrl calls",
         &format!(
-            "{} calls, mean {}, max {}",
+            "{} calls, mean {}, median {}, p99 {}, max {}",
             c.calls,
             micros(c.mean_s),
+            micros(c.median_s),
+            micros(c.p99_s),
             micros(c.max_s)
         ),
     )?;
@@ -805,6 +807,8 @@ mod tests {
                     calls: 422,
                     mean_s: 4.1e-8,
                     max_s: 1.9e-6,
+                    median_s: 3.9e-8,
+                    p99_s: 1.1e-7,
                 },
             },
             trace: TraceInfo {
@@ -840,7 +844,7 @@ mod tests {
             "FAIL (1 of 2 criteria failed)",
             "spun (|sideslip| over 57 deg) at t = 4.213 s",
             "99.6",
-            "422 calls, mean 0.04 us, max 1.90 us",
+            "422 calls, mean 0.04 us, median 0.04 us, p99 0.11 us, max 1.90 us",
             "out/lane_change/",
             "trace.csv     4214 samples",
         ] {

@@ -373,7 +373,8 @@ fn tick_label(v: f64) -> String {
 fn points(p: impl Iterator<Item = (f64, f64)>) -> String {
     let mut s = String::new();
     for (x, y) in p {
-        let _ = write!(s, "{x:.1},{y:.1} ");
+        // Whole pixels are finer than a line's width here.
+        let _ = write!(s, "{x:.0},{y:.0} ");
     }
     s.trim_end().to_string()
 }

@@ -50,6 +50,12 @@ pub struct ControllerTiming {
     pub mean_s: f64,
     /// Longest call, s.
     pub max_s: f64,
+    /// Median call, s.
+    #[serde(default)]
+    pub median_s: f64,
+    /// 99th percentile of the calls (nearest rank), s.
+    #[serde(default)]
+    pub p99_s: f64,
 }
 
 /// Everything a run produces.
@@ -97,6 +103,9 @@ pub fn run(
     let mut controller_time = Duration::ZERO;
     let wall = Instant::now();
     let mut episode = Episode::new(vehicle, maneuver, controller.rate_hz(), settings.clone());
+    // Every call's time, for the median and p99 (room for the run's calls made up front).
+    let expected = (episode.duration_s() * controller.rate_hz()).ceil() as usize + 1;
+    let mut calls_s: Vec<f64> = Vec::with_capacity(expected);
     while !episode.done() {
         let Observation { reading, request } = episode.observation();
         let t0 = Instant::now();
@@ -105,11 +114,18 @@ pub fn run(
         controller_time += took;
         timing.calls += 1;
         timing.max_s = timing.max_s.max(took.as_secs_f64());
+        calls_s.push(took.as_secs_f64());
         episode.step(command, controller.telemetry());
     }
     let wall_s = wall.elapsed().as_secs_f64();
     if timing.calls > 0 {
         timing.mean_s = controller_time.as_secs_f64() / timing.calls as f64;
+        calls_s.sort_by(f64::total_cmp);
+        let rank = |q: f64| {
+            calls_s[((q * calls_s.len() as f64).ceil() as usize).clamp(1, calls_s.len()) - 1]
+        };
+        timing.median_s = rank(0.5);
+        timing.p99_s = rank(0.99);
     }
     let (trace, ending, simulated_s) = episode.finish();
     let report = maneuver.evaluate(vehicle, &trace, ending);
