@@ -75,7 +75,13 @@ pub fn page(results: &Results, changes: Option<&[Change]>) -> String {
             h.push_str("</table>");
         }
     }
-    h.push_str("<h2>Summary matrix</h2>");
+    h.push_str(
+        "<h2>Summary matrix</h2><p class=\"note\">One table per vehicle, road and speed; a \
+         cell per maneuver and controller, linked to its run. <b>pass</b> / <b>FAIL</b>: the \
+         maneuver's criteria (a spin or leaving the course fails too; the reason follows in \
+         brackets); <b>ran</b>: the maneuver only measures (no criterion); <b>error</b>: \
+         the run could not be simulated.</p>",
+    );
     for table in condition_tables(results) {
         let _ = write!(
             h,
