@@ -315,6 +315,12 @@ impl Grid {
     /// Check the names (controllers, maneuvers, vehicle presets; a vehicle that is not a
     /// preset is taken as a file, checked when it is loaded) and that no list is empty.
     pub fn check(&self) -> Result<(), GridError> {
+        self.check_with(&[])
+    }
+
+    /// [`Grid::check`], taking the controller kinds in `extra` too (controllers the caller
+    /// builds itself, such as Python policies).
+    pub fn check_with(&self, extra: &[&str]) -> Result<(), GridError> {
         let lists = [
             ("controllers", self.controllers.is_empty()),
             ("maneuvers", self.maneuvers.is_empty()),
@@ -326,7 +332,9 @@ impl Grid {
             return Err(GridError::Invalid(format!("the grid has no {what}")));
         }
         for c in &self.controllers {
-            if !yawlab_controllers::names().contains(&c.kind.as_str()) {
+            if !yawlab_controllers::names().contains(&c.kind.as_str())
+                && !extra.contains(&c.kind.as_str())
+            {
                 return Err(GridError::Unknown {
                     what: "controller",
                     name: c.kind.clone(),

@@ -13,6 +13,7 @@
 //! - [`matrix`]: verdicts, the summary matrix and the ranking, for the reports.
 //! - [`markdown`]: the Markdown report, `report.md`.
 //! - [`html`]: the page, `index.html`, with [`svg`] plots.
+//! - [`report`]: the report folder, all of the above written at once.
 #![warn(missing_docs)]
 
 pub mod baseline;
@@ -21,6 +22,7 @@ pub mod html;
 pub mod markdown;
 pub mod matrix;
 pub mod plot_data;
+pub mod report;
 pub mod results;
 pub mod runner;
 pub mod summary;

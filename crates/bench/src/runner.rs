@@ -12,7 +12,7 @@ use std::sync::Arc;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use yawlab_maneuvers::ManeuverOptions;
-use yawlab_sim::{RunSettings, SensorModel};
+use yawlab_sim::{Controller, RunSettings, SensorModel};
 use yawlab_vehicle::{load_vehicle, Vehicle};
 
 use crate::grid::{Cell, Grid};
@@ -69,11 +69,44 @@ impl RunRecord {
     }
 }
 
-/// Run every cell of `grid`, calling `progress` after each (from the worker threads) with
-/// the record and the number done; the records come back in the grid's order.
+/// Builds a cell's controller for its vehicle: the registry's ([`registry_controller`]), or
+/// the caller's own (Python policies).
+pub type ControllerFactory = dyn Fn(&Cell, &Vehicle) -> Result<Box<dyn Controller>, String> + Sync;
+
+/// A registry controller with its parameter file, if any (errors name the file).
+pub fn registry_controller(cell: &Cell, vehicle: &Vehicle) -> Result<Box<dyn Controller>, String> {
+    let c = &cell.controller;
+    let config = match &c.config {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+            text.parse::<toml::Table>()
+                .map_err(|e| format!("{}: {e}", path.display()))?
+        }
+        None => toml::Table::new(),
+    };
+    yawlab_controllers::build(&c.kind, vehicle, &config).map_err(|e| match &c.config {
+        Some(path) => format!("{}: {e}", path.display()),
+        None => e.to_string(),
+    })
+}
+
+/// Run every cell of `grid` with the registry's controllers, calling `progress` after each
+/// (from the worker threads) with the record and the number done; the records come back in
+/// the grid's order.
 pub fn run_grid(
     grid: &Grid,
     options: &RunOptions,
+    progress: &(dyn Fn(&RunRecord, usize) + Sync),
+) -> Result<Vec<RunRecord>, String> {
+    run_grid_with(grid, options, &registry_controller, progress)
+}
+
+/// [`run_grid`] with controllers built by `factory`.
+pub fn run_grid_with(
+    grid: &Grid,
+    options: &RunOptions,
+    factory: &ControllerFactory,
     progress: &(dyn Fn(&RunRecord, usize) + Sync),
 ) -> Result<Vec<RunRecord>, String> {
     let pool = rayon::ThreadPoolBuilder::new()
@@ -97,7 +130,12 @@ pub fn run_grid(
         cells
             .par_iter()
             .map(|cell| {
-                let record = run_cell(cell, &vehicles[&cell.vehicle], options.folder.as_deref());
+                let record = run_cell(
+                    cell,
+                    &vehicles[&cell.vehicle],
+                    factory,
+                    options.folder.as_deref(),
+                );
                 let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 progress(&record, n);
                 record
@@ -111,11 +149,12 @@ pub fn run_grid(
 pub fn run_cell(
     cell: &Cell,
     vehicle: &Result<Arc<Vehicle>, String>,
+    factory: &ControllerFactory,
     folder: Option<&Path>,
 ) -> RunRecord {
     let id = cell.id();
     let attempt = catch_unwind(AssertUnwindSafe(|| {
-        simulate_cell(cell, vehicle, folder, &id)
+        simulate_cell(cell, vehicle, factory, folder, &id)
     }));
     let (outcome, plot) = match attempt {
         Ok(Ok((summary, plot))) => (
@@ -150,25 +189,13 @@ pub fn run_cell(
 fn simulate_cell(
     cell: &Cell,
     vehicle: &Result<Arc<Vehicle>, String>,
+    factory: &ControllerFactory,
     folder: Option<&Path>,
     id: &str,
 ) -> Result<(Summary, Plot), String> {
     let vehicle = vehicle.as_ref().map_err(|e| e.clone())?;
     let c = &cell.controller;
-    let config = match &c.config {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-            text.parse::<toml::Table>()
-                .map_err(|e| format!("{}: {e}", path.display()))?
-        }
-        None => toml::Table::new(),
-    };
-    let mut controller =
-        yawlab_controllers::build(&c.kind, vehicle, &config).map_err(|e| match &c.config {
-            Some(path) => format!("{}: {e}", path.display()),
-            None => e.to_string(),
-        })?;
+    let mut controller = factory(cell, vehicle)?;
     let mut options = ManeuverOptions {
         body_width_m: Some(vehicle.params().geometry.body_width_m),
         ..ManeuverOptions::default()

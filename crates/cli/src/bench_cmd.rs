@@ -8,13 +8,13 @@
 //! with `--baseline` when a run's pass turned into a fail, or a run into an error.
 
 use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::Context;
 use clap::Parser;
-use yawlab_bench::baseline::{compare, ChangeKind};
+use yawlab_bench::baseline::ChangeKind;
 use yawlab_bench::grid::{parse_roads, parse_speeds, ControllerEntry, Grid, GridError};
 use yawlab_bench::matrix::Verdict;
 use yawlab_bench::results::Results;
@@ -186,12 +186,8 @@ pub fn run(cli: &Cli, log: &mut (dyn Write + Send)) -> Result<(), CmdError> {
         bar.finish_and_clear();
     }
     let results = Results::new(grid, records, started.elapsed().as_secs_f64(), jobs);
-    let changes = baseline.as_ref().map(|b| compare(b, &results));
-    write(&cli.out.join("results.json"), &results.to_json())?;
-    let md = yawlab_bench::markdown::report(&results, changes.as_ref().map(|c| &c.0[..]));
-    write(&cli.out.join("report.md"), &md)?;
-    let html = yawlab_bench::html::page(&results, changes.as_ref().map(|c| &c.0[..]));
-    write(&cli.out.join("index.html"), &html)?;
+    let changes = yawlab_bench::report::write(&cli.out, &results, baseline.as_ref())
+        .map_err(|e| failed(anyhow::anyhow!(e)))?;
     let log = log.into_inner().expect("the log");
     let _ = writeln!(
         log,
@@ -230,10 +226,4 @@ pub fn run(cli: &Cli, log: &mut (dyn Write + Send)) -> Result<(), CmdError> {
         }
     }
     Ok(())
-}
-
-fn write(path: &Path, text: &str) -> Result<(), CmdError> {
-    std::fs::write(path, text)
-        .with_context(|| format!("{}: cannot write", path.display()))
-        .map_err(failed)
 }
