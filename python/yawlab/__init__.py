@@ -11,6 +11,8 @@
 - :class:`Vehicle`: the presets and TOML vehicle files, their parameters and tires.
 - :func:`run_maneuver`: a whole catalogue maneuver with a Rust controller by name or a
   Python policy; its metrics and trace.
+- :func:`bench`: every controller (Rust ones by name, Python policies) on every maneuver
+  under each condition, as the ``bench`` command's report.
 - :class:`YawlabError` and its subclasses :class:`TireFileError`,
   :class:`VehicleFileError`: what goes wrong with yawlab's inputs.
 
@@ -22,6 +24,7 @@ from __future__ import annotations
 import gymnasium
 
 from ._core import TireFileError, VehicleFileError, YawlabError, __version__
+from .bench import bench
 from .run import run_maneuver
 from .tire import Tire
 from .vehicle import Vehicle
@@ -33,6 +36,7 @@ __all__ = [
     "VehicleFileError",
     "YawlabError",
     "__version__",
+    "bench",
     "run_maneuver",
 ]
 

@@ -127,3 +127,17 @@ class EpisodeBatch:
     ) -> npt.NDArray[np.float64]: ...
     def packed(self) -> npt.NDArray[np.float64]: ...
     def report(self, i: int) -> List[Dict[str, Any]]: ...
+
+def bench(
+    controllers: Dict[str, Any],
+    *,
+    maneuvers: Optional[List[str]] = None,
+    vehicles: Optional[List[str]] = None,
+    roads: Optional[List[str]] = None,
+    speeds: Optional[List[str]] = None,
+    out: str = "report",
+    jobs: int = 0,
+    baseline: Optional[str] = None,
+    quick: bool = False,
+    control_rate_hz: float = 100.0,
+) -> Dict[str, Any]: ...

@@ -7,35 +7,18 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::Arc;
-use yawlab_controllers::car::Car;
-use yawlab_controllers::estimator::Estimator;
 use yawlab_maneuvers::lane_change::cones_hit;
 use yawlab_maneuvers::random_steer::RandomSteer;
 use yawlab_maneuvers::sine_with_dwell::SineWithDwell;
 use yawlab_maneuvers::ManeuverOptions;
-use yawlab_sim::{
-    ActuatorCommand, ControllerTelemetry, Ending, Maneuver, Metric, RunSettings, SensorModel,
-};
-use yawlab_vehicle::bicycle::SingleTrack;
+use yawlab_sim::{ControllerTelemetry, Ending, Maneuver, Metric, RunSettings, SensorModel};
 
 use yawlab_vehicle::Vehicle;
 
+use crate::agent::AgentIo;
 use crate::errors::VehicleFileError;
 
-/// Entries of [`Episode::observation`], in order.
-pub const OBSERVATION: [&str; 11] = [
-    "speed_mps",
-    "yaw_rate_radps",
-    "yaw_rate_reference_radps",
-    "ax_mps2",
-    "ay_mps2",
-    "steering_wheel_angle_rad",
-    "wheel_speed_fl_radps",
-    "wheel_speed_fr_radps",
-    "wheel_speed_rl_radps",
-    "wheel_speed_rr_radps",
-    "sideslip_rad",
-];
+pub use crate::agent::OBSERVATION;
 
 /// A maneuver in progress with a vehicle, stepped by an agent (the Rust side of
 /// [`Episode`] and of each episode of [`crate::batch::EpisodeBatch`]).
@@ -46,20 +29,11 @@ pub const OBSERVATION: [&str; 11] = [
 /// are added to the driver's torques, as a stability controller's are.
 pub(crate) struct AgentEpisode {
     inner: yawlab_sim::Episode<Arc<Vehicle>, Box<dyn Maneuver>>,
-    single_track: SingleTrack,
-    steering_ratio: f64,
-    /// Largest brake and drive torque changes per wheel, N*m.
-    brake_max_nm: [f64; 4],
-    drive_max_nm: [f64; 4],
-    /// The road friction the yaw-rate reference is limited by.
-    mu: f64,
+    /// The observation and the action's mapping (its sideslip estimate updated at every
+    /// control instant).
+    io: AgentIo,
     /// Body length and width, m.
     vehicle_geometry: (f64, f64),
-    /// The controllers' sideslip estimator (production sensors; none with ideal ones, whose
-    /// reading has the true sideslip), updated at every control instant, and its last
-    /// sideslip, rad.
-    estimator: Option<Estimator>,
-    sideslip_estimate_rad: f64,
     /// With `track_cones`: per cone of the course, whether the car's outline has passed over
     /// it (checked from each control instant's pose to the next's, interpolated).
     cones_hit: Option<Vec<bool>>,
@@ -193,23 +167,13 @@ impl AgentEpisode {
         let (m, settings) = Self::maneuver_and_settings(&vehicle, spec)?;
         let ideal = matches!(settings.sensors, SensorModel::Ideal);
         let p = vehicle.params();
-        let driven = p.powertrain.driven.wheels();
-        let t = p.powertrain.max_wheel_torque_nm;
-        let (bf, br) = (p.brakes.max_torque_front_nm, p.brakes.max_torque_rear_nm);
         let road_mu = match spec.split_mu {
             Some((l, r)) => l.min(r),
             None => spec.mu.unwrap_or(1.0),
         };
-        let estimator = (!ideal).then(|| Estimator::new(&Car::of(&vehicle), road_mu, false));
         let mut episode = Self {
-            single_track: SingleTrack::from_vehicle(&vehicle),
-            steering_ratio: p.steering.ratio,
-            brake_max_nm: [bf, bf, br, br],
-            drive_max_nm: driven.map(|d| if d { t } else { 0.0 }),
-            mu: road_mu,
+            io: AgentIo::new(&vehicle, road_mu, ideal),
             vehicle_geometry: (p.geometry.body_length_m, p.geometry.body_width_m),
-            estimator,
-            sideslip_estimate_rad: 0.0,
             cones_hit: None,
             path_hint: 0,
             inner: yawlab_sim::Episode::new(vehicle, m, spec.control_rate_hz, settings),
@@ -223,35 +187,12 @@ impl AgentEpisode {
 
     /// Update the sideslip estimate with the reading of this control instant.
     fn estimate(&mut self) {
-        if let Some(e) = self.estimator.as_mut() {
-            self.sideslip_estimate_rad = e.update(&self.inner.observation().reading).sideslip_rad;
-        }
+        self.io.update(&self.inner.observation().reading);
     }
 
     /// The observation (see [`Episode::observation`]).
     pub(crate) fn observation(&self) -> [f64; 11] {
-        let r = self.inner.observation().reading;
-        let road_wheel = r.steering_wheel_angle_rad / self.steering_ratio;
-        let reference = if r.speed_mps > 1.0 {
-            self.single_track
-                .yaw_rate_reference_radps(r.speed_mps, road_wheel, self.mu)
-        } else {
-            0.0
-        };
-        let w = r.wheel_speed_radps;
-        [
-            r.speed_mps,
-            r.yaw_rate_radps,
-            reference,
-            r.ax_mps2,
-            r.ay_mps2,
-            r.steering_wheel_angle_rad,
-            w[0],
-            w[1],
-            w[2],
-            w[3],
-            r.true_sideslip_rad.unwrap_or(self.sideslip_estimate_rad),
-        ]
+        self.io.observation(&self.inner.observation().reading)
     }
 
     /// The true yaw rate (rad/s) and sideslip (rad) now.
@@ -262,31 +203,12 @@ impl AgentEpisode {
 
     /// Check an action (four finite values in [-1, 1]).
     pub(crate) fn check_action(a: &[f64]) -> PyResult<()> {
-        if a.len() != 4 {
-            return Err(PyValueError::new_err(format!(
-                "the action has {} values, not 4 (one per wheel: FL, FR, RL, RR)",
-                a.len()
-            )));
-        }
-        if let Some(i) = a.iter().position(|v| !(v.is_finite() && v.abs() <= 1.0)) {
-            return Err(PyValueError::new_err(format!(
-                "action[{i}] is {}: each value must be finite and within [-1, 1]",
-                a[i]
-            )));
-        }
-        Ok(())
+        AgentIo::check_action(a).map_err(PyValueError::new_err)
     }
 
     /// One control period with a checked action.
     pub(crate) fn step(&mut self, a: &[f64]) {
-        let mut command = ActuatorCommand::default();
-        for (i, &ai) in a.iter().enumerate() {
-            if ai < 0.0 {
-                command.brake_torque_delta_nm[i] = -ai * self.brake_max_nm[i];
-            } else {
-                command.drive_torque_delta_nm[i] = ai * self.drive_max_nm[i];
-            }
-        }
+        let command = self.io.command(a);
         let before = self.pose();
         self.inner.step(command, ControllerTelemetry::default());
         self.estimate();
@@ -561,7 +483,7 @@ impl Episode {
     /// Whether the sensors are ideal (the observation carries the true sideslip).
     #[getter]
     fn ideal_sensors(&self) -> bool {
-        self.inner.estimator.is_none()
+        !self.inner.io.estimates_sideslip()
     }
 
     /// The maneuver's metrics on the run so far: a list of dicts with name, value, unit,

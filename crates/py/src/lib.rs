@@ -2,7 +2,9 @@
 //! closed loop (an episode of a catalogue maneuver) from Rust, with numpy arrays in and out. Errors become Python exceptions
 //! ([`errors`]); a Rust panic becomes a `pyo3_runtime.PanicException`, never an abort.
 
+mod agent;
 mod batch;
+mod bench;
 mod episode;
 mod errors;
 mod run;
@@ -20,6 +22,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<episode::Episode>()?;
     m.add_class::<batch::EpisodeBatch>()?;
     m.add_function(wrap_pyfunction!(run::run_maneuver, m)?)?;
+    m.add_function(wrap_pyfunction!(bench::bench, m)?)?;
     m.add("OBSERVATION", episode::OBSERVATION.to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

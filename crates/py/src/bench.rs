@@ -1,0 +1,213 @@
+//! `yawlab._core.bench`: the benchmark grid of the `bench` command ([`yawlab_bench`]) with
+//! Python policies among its controllers, writing the same report. A policy runs as a
+//! controller at the control rate: it gets the environments' observation (float64, 11, see
+//! `OBSERVATION`) and returns their action (four values in [-1, 1]). The grid runs on a
+//! rayon pool with the GIL released; each policy call takes the GIL (Python calls one at a
+//! time; the registry's controllers run in parallel beside them).
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use numpy::PyArray1;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+use yawlab_bench::baseline::ChangeKind;
+use yawlab_bench::grid::{parse_roads, parse_speeds, Cell, ControllerEntry, Grid, RoadCondition};
+use yawlab_bench::matrix::Verdict;
+use yawlab_bench::results::Results;
+use yawlab_bench::runner::{registry_controller, run_grid_with, RunOptions};
+use yawlab_sim::{ActuatorCommand, Controller, DriverRequest, Sensors};
+use yawlab_vehicle::Vehicle;
+
+use crate::agent::AgentIo;
+use crate::errors::YawlabError;
+
+/// The grid's kind of a Python policy.
+const PYTHON: &str = "python";
+
+/// A Python policy as a stability controller.
+struct PyPolicy {
+    name: String,
+    policy: Arc<Py<PyAny>>,
+    rate_hz: f64,
+    io: AgentIo,
+}
+
+impl Controller for PyPolicy {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn reset(&mut self) {
+        self.io.reset();
+    }
+
+    fn rate_hz(&self) -> f64 {
+        self.rate_hz
+    }
+
+    fn update(&mut self, sensors: &Sensors, _driver: &DriverRequest) -> ActuatorCommand {
+        self.io.update(sensors);
+        let obs = self.io.observation(sensors);
+        let action = Python::attach(|py| -> Result<Vec<f64>, String> {
+            let out = self
+                .policy
+                .call1(py, (PyArray1::from_slice(py, &obs),))
+                .map_err(|e| e.to_string())?;
+            let a: Vec<f64> = out
+                .extract(py)
+                .map_err(|e| format!("its action is not a sequence of 4 numbers: {e}"))?;
+            Ok(a.into_iter()
+                .map(|v| if v.is_finite() { v.clamp(-1.0, 1.0) } else { v })
+                .collect())
+        })
+        .and_then(|a| AgentIo::check_action(&a).map(|()| a));
+        match action {
+            Ok(a) => self.io.command(&a),
+            // The runner turns a panic into the run's error cell, with this message.
+            Err(e) => panic!("the Python controller '{}': {e}", self.name),
+        }
+    }
+}
+
+/// The friction the policies' yaw-rate reference is limited by on a road of the grid.
+fn road_mu(road: RoadCondition) -> f64 {
+    match road {
+        RoadCondition::Dry => 1.0,
+        RoadCondition::Wet => 0.6,
+        RoadCondition::Snow | RoadCondition::SplitMu => 0.3,
+    }
+}
+
+/// Run a benchmark grid with `controllers` (a dict: label -> a registry controller's name,
+/// or a Python policy, a callable observation -> action) on `maneuvers`, `vehicles`,
+/// `roads`, `speeds` (lists of names; None: the default grid's, or the quick grid's with
+/// `quick`), writing the report (index.html, report.md, results.json, runs/<id>/trace.csv)
+/// into `out`, on `jobs` threads (0: one per core), compared with `baseline` (a results.json)
+/// if given. Returns a dict: runs, passed, failed, without_criterion, errors, wall_s,
+/// regressions, worse (None without a baseline), folder.
+#[pyfunction]
+#[pyo3(signature = (controllers, *, maneuvers = None, vehicles = None, roads = None,
+    speeds = None, out = "report", jobs = 0, baseline = None, quick = false,
+    control_rate_hz = 100.0))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn bench<'py>(
+    py: Python<'py>,
+    controllers: &Bound<'py, PyDict>,
+    maneuvers: Option<Vec<String>>,
+    vehicles: Option<Vec<String>>,
+    roads: Option<Vec<String>>,
+    speeds: Option<Vec<String>>,
+    out: &str,
+    jobs: usize,
+    baseline: Option<PathBuf>,
+    quick: bool,
+    control_rate_hz: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    if !(control_rate_hz.is_finite() && control_rate_hz > 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "control_rate_hz must be a finite number > 0, not {control_rate_hz}"
+        )));
+    }
+    let mut grid = if quick { Grid::quick() } else { Grid::full() };
+    let mut policies: HashMap<String, Arc<Py<PyAny>>> = HashMap::new();
+    grid.controllers.clear();
+    for (label, value) in controllers.iter() {
+        let label: String = label
+            .extract()
+            .map_err(|_| PyValueError::new_err("controllers: the labels must be str"))?;
+        if value.is_instance_of::<PyString>() {
+            grid.controllers.push(ControllerEntry {
+                label,
+                kind: value.extract()?,
+                config: None,
+            });
+        } else if value.is_callable() {
+            policies.insert(label.clone(), Arc::new(value.clone().unbind()));
+            grid.controllers.push(ControllerEntry {
+                label,
+                kind: PYTHON.into(),
+                config: None,
+            });
+        } else {
+            return Err(PyValueError::new_err(format!(
+                "controllers[{label:?}]: a registry controller's name or a callable policy, not {}",
+                value.get_type().name()?
+            )));
+        }
+    }
+    let out = PathBuf::from(out);
+    let invalid = |e: yawlab_bench::grid::GridError| PyValueError::new_err(e.to_string());
+    if let Some(m) = maneuvers {
+        grid.maneuvers = m;
+    }
+    if let Some(v) = vehicles {
+        grid.vehicles = v;
+    }
+    if let Some(r) = roads {
+        grid.roads = parse_roads(&r).map_err(invalid)?;
+    }
+    if let Some(s) = speeds {
+        grid.speeds = parse_speeds(&s).map_err(invalid)?;
+    }
+    grid.check_with(&[PYTHON]).map_err(invalid)?;
+    let baseline = match baseline {
+        Some(path) => Some(Results::read(&path).map_err(|e| YawlabError::new_err(e.to_string()))?),
+        None => None,
+    };
+    std::fs::create_dir_all(&out).map_err(|e| {
+        YawlabError::new_err(format!(
+            "{}: cannot create the output folder: {e}",
+            out.display()
+        ))
+    })?;
+    let jobs = if jobs == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        jobs
+    };
+    let factory = move |cell: &Cell, vehicle: &Vehicle| -> Result<Box<dyn Controller>, String> {
+        if cell.controller.kind != PYTHON {
+            return registry_controller(cell, vehicle);
+        }
+        let policy = policies
+            .get(&cell.controller.label)
+            .ok_or_else(|| format!("no policy '{}'", cell.controller.label))?;
+        Ok(Box::new(PyPolicy {
+            name: cell.controller.label.clone(),
+            policy: policy.clone(),
+            rate_hz: control_rate_hz,
+            io: AgentIo::new(vehicle, road_mu(cell.road), false),
+        }))
+    };
+    let options = RunOptions {
+        jobs,
+        folder: Some(out.clone()),
+    };
+    let started = std::time::Instant::now();
+    let records = py
+        .detach(|| run_grid_with(&grid, &options, &factory, &|_, _| {}))
+        .map_err(YawlabError::new_err)?;
+    let results = Results::new(grid, records, started.elapsed().as_secs_f64(), jobs);
+    let comparison = yawlab_bench::report::write(&out, &results, baseline.as_ref())
+        .map_err(YawlabError::new_err)?;
+    let count = |v: Verdict| results.runs.iter().filter(|r| Verdict::of(r) == v).count();
+    let d = PyDict::new(py);
+    d.set_item("runs", results.runs.len())?;
+    d.set_item("passed", count(Verdict::Pass))?;
+    d.set_item("failed", count(Verdict::Fail))?;
+    d.set_item("without_criterion", count(Verdict::Info))?;
+    d.set_item("errors", count(Verdict::Error))?;
+    d.set_item("wall_s", results.wall_s)?;
+    let kinds = |k: ChangeKind| {
+        comparison
+            .as_ref()
+            .map(|(c, _)| c.iter().filter(|x| x.kind == k).count())
+    };
+    d.set_item("regressions", kinds(ChangeKind::Regression))?;
+    d.set_item("worse", kinds(ChangeKind::Worse))?;
+    d.set_item("folder", out.display().to_string())?;
+    Ok(d)
+}
