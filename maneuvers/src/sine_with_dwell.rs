@@ -806,14 +806,19 @@ impl SineWithDwell {
 fn series_report(a: f64, runs: &[SwdRun]) -> Report {
     let all: Vec<&SwdCriteria> = runs.iter().filter_map(|r| r.criteria.as_ref()).collect();
     let complete = all.len() == runs.len();
+    // The largest over the runs that reached the instant (a run that spun first has no
+    // value there, and fails the criterion through its verdict); 0 when none did.
     let worst = |f: fn(&SwdCriteria) -> f64| {
-        all.iter().map(|c| f(c)).fold(f64::NEG_INFINITY, |m, v| {
-            if v.is_nan() || m.is_nan() {
-                f64::NAN
-            } else {
-                m.max(v)
-            }
-        })
+        let w = all
+            .iter()
+            .map(|c| f(c))
+            .filter(|v| v.is_finite())
+            .fold(f64::NEG_INFINITY, f64::max);
+        if w.is_finite() {
+            w
+        } else {
+            0.0
+        }
     };
     let responsive: Vec<&&SwdCriteria> = all.iter().filter(|c| c.responsiveness_applies).collect();
     let min_displacement = responsive

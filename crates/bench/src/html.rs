@@ -16,6 +16,9 @@ use crate::runner::{Outcome, RunRecord};
 use crate::summary::format_value;
 use crate::svg::{escape, Plot};
 
+/// Criteria shown in a run's table (failed ones first); the rest are in its folded list.
+const SHOWN_CRITERIA: usize = 12;
+
 const STYLE: &str =
     "body{font-family:system-ui,sans-serif;margin:24px;color:#222;max-width:1200px}\
 h1{font-size:1.6em}h2{margin-top:2em;border-bottom:1px solid #ccc}h3{margin-bottom:.3em}\
@@ -219,7 +222,10 @@ fn run_section(h: &mut String, r: &RunRecord) {
     }
     h.push_str("</tr></table>");
     // Metrics: those with a criterion in view, the rest folded.
-    let (judged, info): (Vec<_>, Vec<_>) = summary.metrics.iter().partition(|m| m.pass.is_some());
+    let (mut judged, info): (Vec<_>, Vec<_>) =
+        summary.metrics.iter().partition(|m| m.pass.is_some());
+    // The failed criteria first.
+    judged.sort_by_key(|m| m.pass == Some(true));
     let row = |h: &mut String, m: &yawlab_sim::Metric| {
         let class = match m.pass {
             Some(true) => "pass",
@@ -237,10 +243,17 @@ fn run_section(h: &mut String, r: &RunRecord) {
     };
     if !judged.is_empty() {
         h.push_str("<table><tr><th>criterion</th><th>value</th><th>limit</th></tr>");
-        for m in judged.iter().take(12) {
+        for m in judged.iter().take(SHOWN_CRITERIA) {
             row(h, m);
         }
         h.push_str("</table>");
+        if judged.len() > SHOWN_CRITERIA {
+            let _ = write!(
+                h,
+                "<p class=\"note\">{} more criteria in the list below.</p>",
+                judged.len() - SHOWN_CRITERIA
+            );
+        }
     }
     let _ = write!(
         h,
@@ -399,10 +412,10 @@ fn sine_with_dwell_plots(summary: &crate::summary::Summary) -> Vec<Plot> {
         "amplitude (times A)",
         "yaw rate / first peak (%)",
     )
-    .points("1.00 s after COS, left", &r1l.0, r1l.1)
-    .points("1.00 s after COS, right", &r1r.0, r1r.1)
-    .points("1.75 s after COS, left", &r2l.0, r2l.1)
-    .points("1.75 s after COS, right", &r2r.0, r2r.1)
+    .points("COS + 1.00 s, L", &r1l.0, r1l.1)
+    .points("COS + 1.00 s, R", &r1r.0, r1r.1)
+    .points("COS + 1.75 s, L", &r2l.0, r2l.1)
+    .points("COS + 1.75 s, R", &r2r.0, r2r.1)
     .limit(35.0, "35 % (1.00 s)")
     .limit(20.0, "20 % (1.75 s)");
     let displacement = Plot::new(

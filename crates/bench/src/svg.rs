@@ -241,13 +241,20 @@ impl Plot {
                 points(g.iter().map(|p| (sx(p.0), sy(p.1))))
             );
         }
-        for l in &self.limits {
+        for (i, l) in self.limits.iter().enumerate() {
             let y = sy(l.y);
+            // Labels alternate between the left and the right end (two limits close
+            // together keep their labels apart).
+            let (lx, anchor) = if i % 2 == 0 {
+                (ml + 4.0, "start")
+            } else {
+                (ml + pw - 4.0, "end")
+            };
             let _ = write!(
                 s,
-                r##"<line x1="{ml}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#c00" stroke-dasharray="6 3"/><text x="{:.1}" y="{:.1}" class="limit">{}</text>"##,
+                r##"<line x1="{ml}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#c00" stroke-dasharray="6 3"/><text x="{:.1}" y="{:.1}" class="limit" text-anchor="{anchor}">{}</text>"##,
                 ml + pw,
-                ml + 4.0,
+                lx,
                 // Above the line, or below it when it runs along the top of the frame.
                 if y - 3.0 < mt + 12.0 {
                     y + 12.0
