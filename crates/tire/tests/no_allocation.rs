@@ -13,9 +13,17 @@ struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Set on the thread under test only: the test harness's other threads (its main
+    /// thread waits and reports) may allocate at any time.
+    static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if COUNTING.with(|c| c.get()) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -37,6 +45,7 @@ fn evaluation_does_not_allocate() {
         .collect();
     assert_eq!(tires.len(), 10);
     let before = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(true));
     let mut sum = 0.0;
     for tire in &tires {
         let fz0 = tire.nominal_load_n();
@@ -68,6 +77,7 @@ fn evaluation_does_not_allocate() {
             sum += tire.slip_stiffness(input.fz_n).cornering_n_per_rad;
         }
     }
+    COUNTING.with(|c| c.set(false));
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert!(sum.is_finite());
     assert_eq!(after - before, 0, "allocations during evaluation");

@@ -12,9 +12,17 @@ struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Set on the thread under test only: the test harness's other threads (its main
+    /// thread waits and reports) may allocate at any time.
+    static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if COUNTING.with(|c| c.get()) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -45,6 +53,7 @@ fn stepping_does_not_allocate() {
         let mut states = vec![vehicle.initial_state(15.0, 0.0, 0.0, 0.0); 3];
         let mut inputs = vec![VehicleInput::default(); 3];
         let before = ALLOCATIONS.load(Ordering::SeqCst);
+        COUNTING.with(|c| c.set(true));
         let mut sum = 0.0;
         for k in 0..3500 {
             let t = k as f64 * 1e-3;
@@ -60,6 +69,7 @@ fn stepping_does_not_allocate() {
             let o = vehicle.step_with_outputs(&mut states[1], &inputs[1], &road, 1e-3);
             sum += o.ax_mps2;
         }
+        COUNTING.with(|c| c.set(false));
         let after = ALLOCATIONS.load(Ordering::SeqCst);
         assert!(sum.is_finite());
         assert!(
