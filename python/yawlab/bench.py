@@ -34,6 +34,9 @@ def bench(
     ``"lqr"``, ``"mpc"``) or a Python policy: a callable taking the observation of
     :class:`yawlab.envs.YawControlEnv` (float64, 11) and returning its action (4 values in
     [-1, 1], clipped), called at ``control_rate_hz`` (a trained agent's ``predict``, say).
+    One policy serves all its runs, which go in parallel and interleave their calls: it
+    must be a function of the observation alone (no episode state) for the results not to
+    depend on ``jobs``.
     ``maneuvers``, ``vehicles`` (presets or files), ``roads`` (``dry``, ``wet``, ``snow``,
     ``split_mu``) and ``speeds`` (``nominal``, ``near_limit``) default to the full grid's
     (every maneuver, every preset, dry / wet / snow, nominal), or the quick grid's with

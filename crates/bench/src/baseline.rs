@@ -1,15 +1,18 @@
 //! `--baseline OLD/results.json`: what changed against an earlier benchmark, worst first.
 //!
-//! Per run found in both (by id): a verdict that went from pass to fail, or a run that now
-//! fails to simulate, is a **regression** (the command then exits non-zero); a metric that
-//! moved the wrong way by more than [`RELATIVE_TOLERANCE`] of its old value (and
-//! [`ABSOLUTE_TOLERANCE`]) is **worse** (the wrong way is read from its criterion: `<=` or
-//! `<` wants it lower, `>=` or `>` higher; the ending and the verdict speak for metrics
-//! without a criterion, which are not judged); the opposite moves are improvements. Wall-
-//! clock figures are never compared.
+//! Per run found in both (by id): a verdict of the matrix that went from pass (or ran,
+//! without a criterion) to fail, or a run that now fails to simulate, is a **regression**
+//! (the command then exits non-zero). A criterion that passed and now fails, one the run no
+//! longer reports, or a metric with a criterion that moved the wrong way by more than
+//! [`RELATIVE_TOLERANCE`] of its old value (and [`ABSOLUTE_TOLERANCE`]) is **worse**; the
+//! wrong way is read from the criterion: `<=`, `<` or a count that must be `0` want it
+//! lower, `>=` or `>` higher, and `|value| ...` judges the magnitude. Metrics without a
+//! criterion are not judged (the ending and the verdict speak for them); the opposite moves
+//! are improvements. Wall-clock figures are never compared.
 
 use serde::Serialize;
 
+use crate::matrix::Verdict;
 use crate::results::{is_timing, Results};
 use crate::runner::Outcome;
 
@@ -78,20 +81,36 @@ pub fn compare(baseline: &Results, now: &Results) -> (Vec<Change>, Vec<String>) 
             )),
             (Outcome::Error { .. }, Outcome::Error { .. }) => {}
             (Outcome::Ran { summary: a }, Outcome::Ran { summary: b }) => {
-                match (a.passed, b.passed) {
-                    (Some(true), Some(false)) => changes.push(change(
+                // The matrix's verdicts (a run without a criterion that now spins fails).
+                let (was, is) = (Verdict::of(old), Verdict::of(run));
+                let good = |v: Verdict| matches!(v, Verdict::Pass | Verdict::Info);
+                if good(was) && !good(is) {
+                    changes.push(change(
                         ChangeKind::Regression,
                         "verdict",
-                        "pass".into(),
-                        "fail".into(),
-                    )),
-                    (Some(false), Some(true)) => changes.push(change(
+                        was.word().into(),
+                        is.word().into(),
+                    ));
+                } else if !good(was) && good(is) {
+                    changes.push(change(
                         ChangeKind::Better,
                         "verdict",
-                        "fail".into(),
-                        "pass".into(),
-                    )),
-                    _ => {}
+                        was.word().into(),
+                        is.word().into(),
+                    ));
+                }
+                let words =
+                    |v: f64, unit: &str| format!("{} {unit}", crate::summary::format_value(v));
+                // A criterion the run no longer reports (an instant it no longer reaches).
+                for o in a.metrics.iter().filter(|o| o.pass.is_some()) {
+                    if !b.metrics.iter().any(|m| m.name == o.name) {
+                        changes.push(change(
+                            ChangeKind::Worse,
+                            &o.name,
+                            words(o.value, &o.unit),
+                            "not measured".into(),
+                        ));
+                    }
                 }
                 for m in &b.metrics {
                     if is_timing(&m.name, &m.unit) {
@@ -100,10 +119,23 @@ pub fn compare(baseline: &Results, now: &Results) -> (Vec<Change>, Vec<String>) 
                     let Some(o) = a.metrics.iter().find(|x| x.name == m.name) else {
                         continue;
                     };
-                    let Some(direction) = m.criterion.as_deref().and_then(wanted_direction) else {
+                    // A criterion it passed and now fails, whichever way the value moved.
+                    if o.pass == Some(true) && m.pass == Some(false) {
+                        changes.push(change(
+                            ChangeKind::Worse,
+                            &m.name,
+                            format!("{} (pass)", words(o.value, &o.unit)),
+                            format!("{} (fail)", words(m.value, &m.unit)),
+                        ));
+                        continue;
+                    }
+                    let Some((direction, magnitude)) =
+                        m.criterion.as_deref().and_then(wanted_direction)
+                    else {
                         continue;
                     };
-                    let delta = m.value - o.value;
+                    let value = |v: f64| if magnitude { v.abs() } else { v };
+                    let delta = value(m.value) - value(o.value);
                     let tolerance = (RELATIVE_TOLERANCE * o.value.abs()).max(ABSOLUTE_TOLERANCE);
                     if delta.abs() <= tolerance {
                         continue;
@@ -113,8 +145,12 @@ pub fn compare(baseline: &Results, now: &Results) -> (Vec<Change>, Vec<String>) 
                     } else {
                         ChangeKind::Better
                     };
-                    let words = |v: f64| format!("{} {}", crate::summary::format_value(v), m.unit);
-                    changes.push(change(kind, &m.name, words(o.value), words(m.value)));
+                    changes.push(change(
+                        kind,
+                        &m.name,
+                        words(o.value, &m.unit),
+                        words(m.value, &m.unit),
+                    ));
                 }
             }
         }
@@ -128,14 +164,19 @@ pub fn compare(baseline: &Results, now: &Results) -> (Vec<Change>, Vec<String>) 
     (changes, unmatched)
 }
 
-/// +1 when a criterion wants its metric higher (`>=`, `>`), -1 lower (`<=`, `<`), `None`
+/// Which way a criterion wants its metric: +1 higher (`>=`, `>`), -1 lower (`<=`, `<`, or a
+/// count that must be `0`), and whether it judges the magnitude (`|value| <= ...`); `None`
 /// when it says neither.
-fn wanted_direction(criterion: &str) -> Option<f64> {
+fn wanted_direction(criterion: &str) -> Option<(f64, bool)> {
     let c = criterion.trim_start();
+    let (c, magnitude) = match c.strip_prefix("|value|") {
+        Some(rest) => (rest.trim_start(), true),
+        None => (c, false),
+    };
     if c.starts_with(">=") || c.starts_with('>') {
-        Some(1.0)
-    } else if c.starts_with("<=") || c.starts_with('<') {
-        Some(-1.0)
+        Some((1.0, magnitude))
+    } else if c.starts_with("<=") || c.starts_with('<') || c.starts_with("0 ") || c == "0" {
+        Some((-1.0, magnitude))
     } else {
         None
     }
@@ -147,8 +188,19 @@ mod tests {
 
     #[test]
     fn directions_come_from_the_criterion() {
-        assert_eq!(wanted_direction("<= 35 % of the first peak"), Some(-1.0));
-        assert_eq!(wanted_direction(">= 1.83 m (amplitude >= 5 A)"), Some(1.0));
+        assert_eq!(
+            wanted_direction("<= 35 % of the first peak"),
+            Some((-1.0, false))
+        );
+        assert_eq!(
+            wanted_direction(">= 1.83 m (amplitude >= 5 A)"),
+            Some((1.0, false))
+        );
+        assert_eq!(wanted_direction("|value| <= 8 deg"), Some((-1.0, true)));
+        assert_eq!(
+            wanted_direction("0 (no cone under the car's outline)"),
+            Some((-1.0, false))
+        );
         assert_eq!(wanted_direction("none"), None);
     }
 }

@@ -332,6 +332,19 @@ impl Grid {
             return Err(GridError::Invalid(format!("the grid has no {what}")));
         }
         for c in &self.controllers {
+            // Labels name folders and page anchors: plain names only.
+            let plain = !c.label.is_empty()
+                && c.label != "."
+                && c.label != ".."
+                && c.label
+                    .chars()
+                    .all(|ch| ch.is_ascii_alphanumeric() || "_.-".contains(ch));
+            if !plain {
+                return Err(GridError::Invalid(format!(
+                    "the controller label '{}' must be letters, digits, '_', '.' or '-'",
+                    c.label
+                )));
+            }
             if !yawlab_controllers::names().contains(&c.kind.as_str())
                 && !extra.contains(&c.kind.as_str())
             {
@@ -374,6 +387,22 @@ impl Grid {
                         yawlab_vehicle::preset_names().join(", ")
                     ),
                 });
+            }
+        }
+        self.check_unique()
+    }
+
+    /// Check that every cell has its own id (no list names a thing twice; two vehicle
+    /// files of one name count as twice).
+    fn check_unique(&self) -> Result<(), GridError> {
+        let mut seen = std::collections::HashSet::new();
+        for cell in self.cells() {
+            let id = cell.id();
+            if !seen.insert(id.clone()) {
+                return Err(GridError::Invalid(format!(
+                    "the grid has the run {id} twice: a list names something twice, or two \
+                     vehicle files share a name"
+                )));
             }
         }
         Ok(())
@@ -479,6 +508,25 @@ mod tests {
             .to_string();
         assert!(e.contains("grid.toml") && e.contains("rods"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn labels_are_plain_names_and_ids_unique() {
+        let mut g = Grid::quick();
+        g.controllers[1].label = "../x".into();
+        assert!(g
+            .check()
+            .unwrap_err()
+            .to_string()
+            .contains("letters, digits"));
+        g.controllers[1].label = "pid soft".into();
+        assert!(g.check().is_err());
+        let mut g = Grid::quick();
+        g.vehicles = vec!["seed_car".into(), "cars/seed_car.toml".into()];
+        assert!(g.check().unwrap_err().to_string().contains("twice"));
+        let mut g = Grid::quick();
+        g.maneuvers.push("lane_change".into());
+        assert!(g.check().unwrap_err().to_string().contains("twice"));
     }
 
     #[test]

@@ -142,19 +142,22 @@ pub fn page(results: &Results, changes: Option<&[Change]>) -> String {
         );
     }
     h.push_str("</table><h2>Runs</h2>");
+    // Plots numbered through the page (their clip paths' ids).
+    let mut plot_id = 0;
     for r in runs {
-        run_section(&mut h, r);
+        run_section(&mut h, r, &mut plot_id);
     }
     h.push_str("</body></html>\n");
     h
 }
 
-/// The element id of a run's section.
+/// The element id of a run's section (ids are plain names joined by `/`, see
+/// [`crate::grid::Grid::check`]; anything else is escaped).
 pub fn anchor(id: &str) -> String {
-    format!("run-{}", id.replace(['/', ' '], "-"))
+    escape(&format!("run-{}", id.replace(['/', ' '], "-")))
 }
 
-fn run_section(h: &mut String, r: &RunRecord) {
+fn run_section(h: &mut String, r: &RunRecord, plot_id: &mut usize) {
     let v = Verdict::of(r);
     let _ = write!(
         h,
@@ -273,7 +276,8 @@ fn run_section(h: &mut String, r: &RunRecord) {
         h.push_str("<div class=\"plots\">");
         for p in plots(plot, summary) {
             if !p.is_empty() {
-                h.push_str(&p.to_svg());
+                h.push_str(&p.to_svg(*plot_id));
+                *plot_id += 1;
             }
         }
         h.push_str("</div>");

@@ -8,6 +8,14 @@ use crate::results::Results;
 use crate::runner::Outcome;
 use crate::summary::format_value;
 
+/// Text fit for a table cell: one line, `|` escaped.
+fn cell(text: &str) -> String {
+    text.split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+        .replace('|', "\\|")
+}
+
 /// The Markdown report of `results`, with the changes against a baseline if given.
 pub fn report(results: &Results, changes: Option<&[Change]>) -> String {
     let mut md = String::new();
@@ -40,7 +48,11 @@ pub fn report(results: &Results, changes: Option<&[Change]>) -> String {
                 let _ = writeln!(
                     md,
                     "| {:?} | {} | {} | {} | {} |",
-                    c.kind, c.run, c.what, c.before, c.now
+                    c.kind,
+                    cell(&c.run),
+                    cell(&c.what),
+                    cell(&c.before),
+                    cell(&c.now)
                 );
             }
             let _ = writeln!(md);
@@ -70,7 +82,7 @@ pub fn report(results: &Results, changes: Option<&[Change]>) -> String {
     }
     let _ = writeln!(md, "\n## Summary matrix\n");
     for table in condition_tables(results) {
-        let _ = writeln!(md, "### {}\n", table.condition);
+        let _ = writeln!(md, "### {}\n", cell(&table.condition));
         let _ = write!(md, "| maneuver |");
         for c in &table.controllers {
             let _ = write!(md, " {c} |");
@@ -81,7 +93,7 @@ pub fn report(results: &Results, changes: Option<&[Change]>) -> String {
         }
         let _ = writeln!(md);
         for (m, row) in table.maneuvers.iter().zip(&table.cells) {
-            let _ = write!(md, "| {m} |");
+            let _ = write!(md, "| {} |", cell(m));
             for cell in row {
                 let text = match cell {
                     Some(r) => {
@@ -111,8 +123,8 @@ pub fn report(results: &Results, changes: Option<&[Change]>) -> String {
                 let _ = writeln!(
                     md,
                     "| {} | error | {} | | | | | | | | |",
-                    r.id,
-                    message.replace('|', "/")
+                    cell(&r.id),
+                    cell(message)
                 );
             }
             Outcome::Ran { summary } => {
@@ -121,7 +133,7 @@ pub fn report(results: &Results, changes: Option<&[Change]>) -> String {
                 let _ = writeln!(
                     md,
                     "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-                    r.id,
+                    cell(&r.id),
                     Verdict::of(r).word(),
                     summary.ending,
                     opt(t.realtime_factor),

@@ -144,11 +144,12 @@ impl Plot {
             .flatten()
             .chain(&self.markers)
             .chain(self.guides.iter().flatten())
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
         {
             xs.push(p.0);
             ys.push(p.1);
         }
-        ys.extend(self.limits.iter().map(|l| l.y));
+        ys.extend(self.limits.iter().map(|l| l.y).filter(|y| y.is_finite()));
         let span = |v: &[f64]| {
             let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
             let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -166,8 +167,8 @@ impl Plot {
         ((x0, x1), (y0 - pad, y1 + pad))
     }
 
-    /// The SVG element.
-    pub fn to_svg(&self) -> String {
+    /// The SVG element; `id` (unique in the page) names its clip path.
+    pub fn to_svg(&self, id: usize) -> String {
         let ((x0, x1), (y0, y1)) = self.ranges();
         let (ml, mr, mt, mb) = MARGIN;
         let (pw, ph) = (WIDTH - ml - mr, HEIGHT - mt - mb);
@@ -224,12 +225,7 @@ impl Plot {
             mt + ph / 2.0,
             escape(&self.y_label)
         );
-        // Unique in the page (every plot is its own SVG element in one document).
-        static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-        let clip = format!(
-            "clip{}",
-            NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
-        );
+        let clip = format!("clip{id}");
         let _ = write!(
             s,
             r#"<clipPath id="{clip}"><rect x="{ml}" y="{mt}" width="{pw}" height="{ph}"/></clipPath><g clip-path="url(#{clip})">"#
@@ -241,7 +237,7 @@ impl Plot {
                 points(g.iter().map(|p| (sx(p.0), sy(p.1))))
             );
         }
-        for (i, l) in self.limits.iter().enumerate() {
+        for (i, l) in self.limits.iter().filter(|l| l.y.is_finite()).enumerate() {
             let y = sy(l.y);
             // Labels alternate between the left and the right end (two limits close
             // together keep their labels apart).
@@ -271,7 +267,11 @@ impl Plot {
                 points(p.iter().map(|q| (sx(q.0), sy(q.1))))
             );
         }
-        for m in &self.markers {
+        for m in self
+            .markers
+            .iter()
+            .filter(|m| m.0.is_finite() && m.1.is_finite())
+        {
             let _ = write!(
                 s,
                 r##"<circle cx="{:.1}" cy="{:.1}" r="2.2" fill="#f28e00"/>"##,
@@ -379,16 +379,21 @@ fn tick_label(v: f64) -> String {
 
 fn points(p: impl Iterator<Item = (f64, f64)>) -> String {
     let mut s = String::new();
-    for (x, y) in p {
+    for (x, y) in p.filter(|(x, y)| x.is_finite() && y.is_finite()) {
         // Whole pixels are finer than a line's width here.
         let _ = write!(s, "{x:.0},{y:.0} ");
     }
     s.trim_end().to_string()
 }
 
-/// Text escaped for XML.
+/// Text escaped for XML, without the characters XML 1.0 does not allow (control
+/// characters other than tab and line breaks, e.g. a terminal's colour codes in an error
+/// message).
 pub fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
+    text.chars()
+        .filter(|c| !c.is_control() || matches!(c, '\t' | '\n' | '\r'))
+        .collect::<String>()
+        .replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
@@ -416,5 +421,22 @@ mod tests {
     #[test]
     fn text_is_escaped() {
         assert_eq!(escape("a < b & \"c\""), "a &lt; b &amp; &quot;c&quot;");
+        assert_eq!(escape("\u{1b}[31mred\u{1b}[0m\u{0}"), "[31mred[0m");
+    }
+
+    #[test]
+    fn non_finite_values_and_empty_series_draw_nothing() {
+        let x = [0.0, 1.0, 2.0];
+        let mut p = Plot::new("t", "x (s)", "y (m)")
+            .line("a", &x, vec![1.0, f64::NAN, 3.0])
+            .line("empty", &[], Vec::new())
+            .limit(f64::INFINITY, "never");
+        p.polygons.push(vec![(f64::NAN, 0.0), (1.0, 1.0)]);
+        p.markers.push((f64::INFINITY, 0.0));
+        let svg = p.to_svg(0);
+        assert!(!svg.contains("NaN") && !svg.contains("inf"), "{svg}");
+        assert!(Plot::new("t", "x", "y")
+            .line("n", &x, vec![f64::NAN; 3])
+            .is_empty());
     }
 }

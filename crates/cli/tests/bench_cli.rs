@@ -203,12 +203,36 @@ fn the_baseline_gates_on_a_pass_that_turned_into_a_fail() {
     );
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains(&format!("Regression: {failing} verdict: pass -> fail")),
+        stderr(&o).contains(&format!("Regression: {failing} verdict: pass -> FAIL")),
         "{}",
         stderr(&o)
     );
     let md = std::fs::read_to_string(dir.join("now").join("report.md")).unwrap();
     assert!(md.contains("## Changes against the baseline"), "{md}");
+    // A criterion the baseline had and the run no longer reports: listed as worse, and
+    // not a regression (exit 0).
+    let mut doctored = Results::read(&results).unwrap();
+    let id = match &mut doctored.runs[0].outcome {
+        Outcome::Ran { summary } => {
+            summary
+                .metrics
+                .push(yawlab_sim::Metric::check("extra", 1.0, "m", "<= 2 m", true));
+            doctored.runs[0].id.clone()
+        }
+        other => panic!("{other:?}"),
+    };
+    std::fs::write(&path, doctored.to_json()).unwrap();
+    let o = small(
+        &dir.join("gone"),
+        "2",
+        &["--baseline", path.to_str().unwrap()],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(&format!("Worse: {id} extra: 1 m -> not measured")),
+        "{}",
+        stderr(&o)
+    );
     // A file that is not a results file: exit 1, named.
     std::fs::write(&path, "{}").unwrap();
     let o = small(

@@ -3,7 +3,9 @@
 //! controller at the control rate: it gets the environments' observation (float64, 11, see
 //! `OBSERVATION`) and returns their action (four values in [-1, 1]). The grid runs on a
 //! rayon pool with the GIL released; each policy call takes the GIL (Python calls one at a
-//! time; the registry's controllers run in parallel beside them).
+//! time; the registry's controllers run in parallel beside them). One policy serves all of
+//! its runs, interleaved: it must be a function of the observation alone (a trained
+//! network's deterministic prediction is) for the results not to depend on `jobs`.
 
 use std::collections::HashMap;
 use std::path::PathBuf;
