@@ -85,3 +85,27 @@ def test_bad_arguments_are_refused(tmp_path):
         yawlab.bench({"x": "nope"}, out=tmp_path)
     with pytest.raises(ValueError, match="callable"):
         yawlab.bench({"x": 3}, out=tmp_path)
+
+
+def test_ctrl_c_stops_the_grid(tmp_path):
+    import _thread
+    import threading
+    import time
+
+    # Ctrl-C (as _thread.interrupt_main gives it) 0.2 s in: the grid of 16 sine-with-dwell
+    # procedures (12 s here on one thread) stops after the cell it is running (under 1 s),
+    # skipping the rest, and writes no report.
+    timer = threading.Timer(0.2, _thread.interrupt_main)
+    started = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        yawlab.bench(
+            {"none": "none", "pid": "pid"},
+            maneuvers=["sine_with_dwell"],
+            vehicles=["seed_car", "sedan"],
+            roads=["dry", "wet", "snow", "split_mu"],
+            out=tmp_path,
+            jobs=1,
+        )
+    assert time.perf_counter() - started < 8.0
+    assert not (tmp_path / "results.json").exists()

@@ -27,7 +27,13 @@ pub struct RunOptions {
     /// Where each run's `trace.csv` goes (`<folder>/runs/<cell id>/trace.csv`); `None`:
     /// nowhere.
     pub folder: Option<PathBuf>,
+    /// Set from outside to stop the grid: the cells not yet started are recorded as
+    /// cancelled instead of run.
+    pub cancel: Option<Arc<std::sync::atomic::AtomicBool>>,
 }
+
+/// The message of a cell a cancelled grid did not run.
+pub const CANCELLED: &str = "cancelled before it ran";
 
 /// How one cell went.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -130,12 +136,27 @@ pub fn run_grid_with(
         cells
             .par_iter()
             .map(|cell| {
-                let record = run_cell(
-                    cell,
-                    &vehicles[&cell.vehicle],
-                    factory,
-                    options.folder.as_deref(),
-                );
+                let cancelled = options
+                    .cancel
+                    .as_ref()
+                    .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
+                let record = if cancelled {
+                    RunRecord {
+                        id: cell.id(),
+                        cell: cell.clone(),
+                        outcome: Outcome::Error {
+                            message: CANCELLED.into(),
+                        },
+                        plot: None,
+                    }
+                } else {
+                    run_cell(
+                        cell,
+                        &vehicles[&cell.vehicle],
+                        factory,
+                        options.folder.as_deref(),
+                    )
+                };
                 let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 progress(&record, n);
                 record

@@ -180,6 +180,7 @@ pub fn run(cli: &Cli, log: &mut (dyn Write + Send)) -> Result<(), CmdError> {
     let options = RunOptions {
         jobs,
         folder: Some(cli.out.clone()),
+        cancel: None,
     };
     let records = run_grid(&grid, &options, &progress).map_err(|e| failed(anyhow::anyhow!(e)))?;
     if let Some(bar) = &bar {

@@ -9,6 +9,7 @@
 
 use std::collections::HashMap;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use numpy::PyArray1;
@@ -184,13 +185,34 @@ pub(crate) fn bench<'py>(
             io: AgentIo::new(vehicle, road_mu(cell.road), false),
         }))
     };
+    let cancel = Arc::new(AtomicBool::new(false));
     let options = RunOptions {
         jobs,
         folder: Some(out.clone()),
+        cancel: Some(cancel.clone()),
     };
     let started = std::time::Instant::now();
-    let records = py
-        .detach(|| run_grid_with(&grid, &options, &factory, &|_, _| {}))
+    // The grid on its own thread; this one looks at Python's signals every 50 ms, so that
+    // Ctrl-C stops the grid (the cells not started are skipped) and raises here.
+    let mut interrupted = None;
+    let records = std::thread::scope(|scope| {
+        let grid_run = scope.spawn(|| run_grid_with(&grid, &options, &factory, &|_, _| {}));
+        while !grid_run.is_finished() {
+            py.detach(|| std::thread::sleep(std::time::Duration::from_millis(50)));
+            if interrupted.is_none() {
+                if let Err(e) = py.check_signals() {
+                    cancel.store(true, Ordering::Relaxed);
+                    interrupted = Some(e);
+                }
+            }
+        }
+        grid_run.join()
+    });
+    if let Some(e) = interrupted {
+        return Err(e);
+    }
+    let records = records
+        .map_err(|_| YawlabError::new_err("the benchmark's thread panicked"))?
         .map_err(YawlabError::new_err)?;
     let results = Results::new(grid, records, started.elapsed().as_secs_f64(), jobs);
     let comparison = yawlab_bench::report::write(&out, &results, baseline.as_ref())
