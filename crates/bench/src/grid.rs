@@ -54,13 +54,27 @@ impl RoadCondition {
         Self::ALL.into_iter().find(|r| r.name() == name)
     }
 
+    /// Its friction: (left, right) of the car's path (the same for a uniform road).
+    pub fn mu(self) -> (f64, f64) {
+        match self {
+            Self::Dry => (1.0, 1.0),
+            Self::Wet => (0.6, 0.6),
+            Self::Snow => (0.3, 0.3),
+            Self::SplitMu => (1.0, 0.3),
+        }
+    }
+
+    /// Its lower friction (a controller's yaw-rate reference is limited by it).
+    pub fn lowest_mu(self) -> f64 {
+        let (l, r) = self.mu();
+        l.min(r)
+    }
+
     /// Set the maneuver options' road.
     pub fn apply(self, options: &mut ManeuverOptions) {
-        match self {
-            Self::Dry => options.mu = Some(1.0),
-            Self::Wet => options.mu = Some(0.6),
-            Self::Snow => options.mu = Some(0.3),
-            Self::SplitMu => options.split_mu = Some((1.0, 0.3)),
+        match (self, self.mu()) {
+            (Self::SplitMu, split) => options.split_mu = Some(split),
+            (_, (mu, _)) => options.mu = Some(mu),
         }
     }
 }

@@ -9,7 +9,7 @@ use yawlab_maneuvers::lane_change::body_corners;
 use yawlab_vehicle::GRAVITY_MPS2;
 
 use crate::baseline::Change;
-use crate::matrix::{condition_tables, metric, ranking, Verdict};
+use crate::matrix::{condition_tables, count, metric, ranking, Verdict};
 use crate::plot_data::Plot as PlotData;
 use crate::results::Results;
 use crate::runner::{Outcome, RunRecord};
@@ -37,7 +37,7 @@ p.note{color:#555;font-size:.9em}";
 pub fn page(results: &Results, changes: Option<&[Change]>) -> String {
     let mut h = String::new();
     let runs = &results.runs;
-    let count = |v: Verdict| runs.iter().filter(|r| Verdict::of(r) == v).count();
+    let count = |v: Verdict| count(results, v);
     h.push_str("<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta charset=\"utf-8\"/><title>yawlab controller benchmark</title>");
     let _ = write!(h, "<style>{STYLE}</style></head><body>");
     let _ = write!(

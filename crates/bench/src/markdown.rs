@@ -3,7 +3,7 @@
 use std::fmt::Write;
 
 use crate::baseline::Change;
-use crate::matrix::{condition_tables, metric, ranking, Verdict};
+use crate::matrix::{condition_tables, count, metric, ranking, Verdict};
 use crate::results::Results;
 use crate::runner::Outcome;
 use crate::summary::format_value;
@@ -20,7 +20,7 @@ fn cell(text: &str) -> String {
 pub fn report(results: &Results, changes: Option<&[Change]>) -> String {
     let mut md = String::new();
     let runs = &results.runs;
-    let count = |v: Verdict| runs.iter().filter(|r| Verdict::of(r) == v).count();
+    let count = |v: Verdict| count(results, v);
     let _ = writeln!(md, "# yawlab controller benchmark\n");
     let _ = writeln!(
         md,

@@ -52,6 +52,11 @@ impl Verdict {
     }
 }
 
+/// How many runs of `results` have the verdict `v`.
+pub fn count(results: &Results, v: Verdict) -> usize {
+    results.runs.iter().filter(|r| Verdict::of(r) == v).count()
+}
+
 /// One condition's table: a row per maneuver, a column per controller.
 pub struct ConditionTable<'a> {
     /// `vehicle, road, speed`.

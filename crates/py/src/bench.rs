@@ -17,8 +17,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use yawlab_bench::baseline::ChangeKind;
-use yawlab_bench::grid::{parse_roads, parse_speeds, Cell, ControllerEntry, Grid, RoadCondition};
-use yawlab_bench::matrix::Verdict;
+use yawlab_bench::grid::{parse_roads, parse_speeds, Cell, ControllerEntry, Grid};
+use yawlab_bench::matrix::{count, Verdict};
 use yawlab_bench::results::Results;
 use yawlab_bench::runner::{registry_controller, run_grid_with, RunOptions};
 use yawlab_sim::{ActuatorCommand, Controller, DriverRequest, Sensors};
@@ -72,15 +72,6 @@ impl Controller for PyPolicy {
             // The runner turns a panic into the run's error cell, with this message.
             Err(e) => panic!("the Python controller '{}': {e}", self.name),
         }
-    }
-}
-
-/// The friction the policies' yaw-rate reference is limited by on a road of the grid.
-fn road_mu(road: RoadCondition) -> f64 {
-    match road {
-        RoadCondition::Dry => 1.0,
-        RoadCondition::Wet => 0.6,
-        RoadCondition::Snow | RoadCondition::SplitMu => 0.3,
     }
 }
 
@@ -182,7 +173,7 @@ pub(crate) fn bench<'py>(
             name: cell.controller.label.clone(),
             policy: policy.clone(),
             rate_hz: control_rate_hz,
-            io: AgentIo::new(vehicle, road_mu(cell.road), false),
+            io: AgentIo::new(vehicle, cell.road.lowest_mu(), false),
         }))
     };
     let cancel = Arc::new(AtomicBool::new(false));
@@ -217,7 +208,7 @@ pub(crate) fn bench<'py>(
     let results = Results::new(grid, records, started.elapsed().as_secs_f64(), jobs);
     let comparison = yawlab_bench::report::write(&out, &results, baseline.as_ref())
         .map_err(YawlabError::new_err)?;
-    let count = |v: Verdict| results.runs.iter().filter(|r| Verdict::of(r) == v).count();
+    let count = |v: Verdict| count(&results, v);
     let d = PyDict::new(py);
     d.set_item("runs", results.runs.len())?;
     d.set_item("passed", count(Verdict::Pass))?;

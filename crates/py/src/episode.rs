@@ -7,11 +7,12 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::Arc;
+use yawlab_bench::summary::ending_name;
 use yawlab_maneuvers::lane_change::cones_hit;
 use yawlab_maneuvers::random_steer::RandomSteer;
 use yawlab_maneuvers::sine_with_dwell::SineWithDwell;
 use yawlab_maneuvers::ManeuverOptions;
-use yawlab_sim::{ControllerTelemetry, Ending, Maneuver, Metric, RunSettings, SensorModel};
+use yawlab_sim::{ControllerTelemetry, Maneuver, Metric, RunSettings, SensorModel};
 
 use yawlab_vehicle::Vehicle;
 
@@ -71,15 +72,6 @@ pub(crate) struct EpisodeSpec {
 #[pyclass(unsendable, module = "yawlab._core")]
 pub struct Episode {
     inner: AgentEpisode,
-}
-
-pub(crate) fn ending_name(e: Ending) -> &'static str {
-    match e {
-        Ending::Completed => "completed",
-        Ending::Spun => "spun",
-        Ending::LeftCourse => "left_course",
-        Ending::Finished => "finished",
-    }
 }
 
 impl AgentEpisode {

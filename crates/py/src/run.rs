@@ -102,7 +102,7 @@ pub(crate) fn run_maneuver<'py>(
         YawlabError::new_err(format!("the run of {maneuver} with {controller} panicked"))
     })?;
     let d = PyDict::new(py);
-    d.set_item("ending", crate::episode::ending_name(result.ending))?;
+    d.set_item("ending", yawlab_bench::summary::ending_name(result.ending))?;
     let metrics: PyResult<Vec<_>> = result
         .report
         .metrics
