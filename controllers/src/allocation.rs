@@ -407,10 +407,11 @@ mod tests {
             wheel_load_n: car.static_load_n,
             road_wheel_angle_rad: 0.0,
             ay_mps2: 0.0,
+            ax_mps2: 0.0,
         };
         let s = Sensors {
             speed_mps: 20.0,
-            wheel_speed_radps: std::array::from_fn(|i| 20.0 / car.wheel_radius_m[i]),
+            wheel_speed_radps: std::array::from_fn(|i| 20.0 / car.rolling_radius_m[i]),
             ..Sensors::default()
         };
         (Allocator::new(&car, actuators, 0.1), e, s)

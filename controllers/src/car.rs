@@ -39,8 +39,15 @@ pub struct Car {
     pub steering_ratio: f64,
     /// Wheel positions relative to the CG (x, y), m (FL, FR, RL, RR).
     pub wheel_position_m: [(f64, f64); 4],
-    /// Unloaded tire radius per wheel, m.
+    /// Unloaded tire radius per wheel, m (torque to force).
     pub wheel_radius_m: [f64; 4],
+    /// Effective rolling radius per wheel at its static load, m (spin rate to speed, as the
+    /// sensors' reference speed is computed).
+    pub rolling_radius_m: [f64; 4],
+    /// Steady-state roll per unit lateral acceleration, rad/(m/s^2).
+    pub roll_gradient_rad_per_mps2: f64,
+    /// Steady-state pitch (nose down) per unit deceleration, rad/(m/s^2).
+    pub pitch_gradient_rad_per_mps2: f64,
     /// Static wheel loads, N.
     pub static_load_n: [f64; 4],
     /// Actuators per wheel.
@@ -86,6 +93,10 @@ impl Car {
             steering_ratio: p.steering.ratio,
             wheel_position_m: vehicle.wheel_positions_m(),
             wheel_radius_m: std::array::from_fn(|i| vehicle.tire(i).unloaded_radius_m()),
+            rolling_radius_m: yawlab_sim::reference_speed::WheelGeometry::of(vehicle)
+                .rolling_radius_m,
+            roll_gradient_rad_per_mps2: vehicle.roll_gradient_rad_per_mps2(),
+            pitch_gradient_rad_per_mps2: vehicle.pitch_gradient_rad_per_mps2(),
             static_load_n: vehicle.static_loads_n(),
             actuators,
             motor_time_constant_s: p.powertrain.time_constant_s,
@@ -161,12 +172,13 @@ impl Car {
     }
 
     /// Longitudinal slip of each wheel from the measured wheel speeds, yaw rate and
-    /// reference speed, dimensionless: `(omega R - v_w) / max(|v_w|, 3 m/s)` with `v_w = v_x -
-    /// r y` the wheel's speed along the body (steer angle neglected).
+    /// reference speed, dimensionless: `(omega R_e - v_w) / max(|v_w|, 3 m/s)` with `v_w =
+    /// v_x - r y` the wheel's speed along the body (steer angle neglected) and `R_e` the
+    /// rolling radius.
     pub fn wheel_slips(&self, s: &Sensors) -> [f64; 4] {
         std::array::from_fn(|i| {
             let v = s.speed_mps - s.yaw_rate_radps * self.wheel_position_m[i].1;
-            (s.wheel_speed_radps[i] * self.wheel_radius_m[i] - v) / v.abs().max(3.0)
+            (s.wheel_speed_radps[i] * self.rolling_radius_m[i] - v) / v.abs().max(3.0)
         })
     }
 

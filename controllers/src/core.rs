@@ -378,6 +378,21 @@ impl Core {
             .min(self.max_decel_share * e.mu * yawlab_vehicle::GRAVITY_MPS2)
     }
 
+    /// The force changes of an understeer deceleration `decel_mps2` (m/s^2, >= 0), N (<= 0):
+    /// on the front wheels in proportion to their estimated loads (braking them takes grip
+    /// from the front axle, which steadies the car; braking the rear would take it from the
+    /// rear).
+    pub fn understeer_forces_n(&self, decel_mps2: f64, e: &Estimate) -> [f64; 4] {
+        let front = (e.wheel_load_n[0] + e.wheel_load_n[1]).max(1.0);
+        std::array::from_fn(|i| {
+            if i < 2 {
+                -self.car.mass_kg * decel_mps2 * e.wheel_load_n[i] / front
+            } else {
+                0.0
+            }
+        })
+    }
+
     /// Turn the yaw-control force changes `df_yaw` (N) into the command: add the understeer
     /// deceleration (the driver's drive torque cut, held for [`DRIVE_CUT_HOLD_S`] after the
     /// last request; the front wheels braked in proportion to their estimated loads), keep everything within the wheels' limits, and pass it
@@ -407,17 +422,9 @@ impl Core {
             effective
         };
         let bounds = self.allocator.force_bounds(&used, e);
-        // The deceleration on the front wheels: braking them takes grip from the front
-        // axle, which steadies the car; braking the rear would take it from the rear.
-        let front = e.wheel_load_n[0] + e.wheel_load_n[1];
-        let df: [f64; 4] = std::array::from_fn(|i| {
-            let brake = if i < 2 {
-                self.car.mass_kg * decel * e.wheel_load_n[i] / front
-            } else {
-                0.0
-            };
-            (df_yaw[i] - brake).clamp(bounds[i].0, bounds[i].1)
-        });
+        let brake = self.understeer_forces_n(decel, e);
+        let df: [f64; 4] =
+            std::array::from_fn(|i| (df_yaw[i] + brake[i]).clamp(bounds[i].0, bounds[i].1));
         let mut a = self.allocator.apply_forces(df, &used, e, s, self.dt_s);
         // The limits the command keeps: the allocation's, and for a wheel driven through a
         // differential the drive torque the traction control may take away.

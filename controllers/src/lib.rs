@@ -76,7 +76,24 @@ pub fn build(
         name: name.into(),
         known: names().join(", "),
     })?;
-    let p = Params::read(name, &specs, config)?;
+    // The MPC's fallback PID takes its own keys from a [fallback_pid] table.
+    let mut config = config.clone();
+    let fallback_table = if name == "mpc" {
+        match config.remove("fallback_pid") {
+            None => Some(toml::Table::new()),
+            Some(toml::Value::Table(t)) => Some(t),
+            Some(v) => {
+                return Err(ConfigError::Invalid {
+                    key: "fallback_pid".into(),
+                    value: v.to_string(),
+                    why: "a table of the PID's parameters ([fallback_pid])".into(),
+                })
+            }
+        }
+    } else {
+        None
+    };
+    let p = Params::read(name, &specs, &config)?;
     if name == "none" {
         return Ok(Box::new(Passive));
     }
@@ -89,12 +106,10 @@ pub fn build(
             why,
         })?),
         "mpc" => {
-            let fallback = (p.word("fallback") == "pid").then(|| {
-                let specs = params("pid").unwrap_or_default();
-                let defaults = Params::read("pid", &specs, &toml::Table::new())
-                    .expect("the PID's defaults are valid");
-                pid::Pid::new(core.clone(), &defaults)
-            });
+            let fallback = match (p.word("fallback"), fallback_table) {
+                ("pid", Some(own)) => Some(fallback_pid(&config, own, core.clone())?),
+                _ => None,
+            };
             Box::new(
                 mpc::Mpc::new(core, &p, fallback).map_err(|why| ConfigError::Vehicle {
                     controller: name.into(),
@@ -104,4 +119,44 @@ pub fn build(
         }
         _ => unreachable!("params() knows only the names above"),
     })
+}
+
+/// The MPC's fallback PID: the MPC's common parameters with the PID's own from `own` (the
+/// `[fallback_pid]` table; a common key there is refused: it is the MPC's to set).
+fn fallback_pid(
+    mpc_config: &toml::Table,
+    own: toml::Table,
+    core: core::Core,
+) -> Result<pid::Pid, ConfigError> {
+    let mut table = toml::Table::new();
+    for spec in &core::COMMON_PARAMS {
+        if let Some(v) = mpc_config.get(spec.key) {
+            table.insert(spec.key.into(), v.clone());
+        }
+    }
+    for (key, value) in own {
+        if core::COMMON_PARAMS.iter().any(|s| s.key == key) {
+            return Err(ConfigError::Invalid {
+                key: format!("fallback_pid.{key}"),
+                value: value.to_string(),
+                why: "a parameter the MPC and its fallback share: set it at the top level".into(),
+            });
+        }
+        table.insert(key, value);
+    }
+    let specs = params("pid").unwrap_or_default();
+    let p = Params::read("pid", &specs, &table).map_err(|e| match e {
+        ConfigError::UnknownKey { key, known, .. } => ConfigError::UnknownKey {
+            controller: "mpc".into(),
+            key: format!("fallback_pid.{key}"),
+            known: format!("the PID's own keys: {known}"),
+        },
+        ConfigError::Invalid { key, value, why } => ConfigError::Invalid {
+            key: format!("fallback_pid.{key}"),
+            value,
+            why,
+        },
+        e => e,
+    })?;
+    Ok(pid::Pid::new(core, &p))
 }

@@ -228,6 +228,31 @@ impl Pid {
         (yaw + beta).clamp(-g.max_yaw_moment_nm, g.max_yaw_moment_nm)
     }
 
+    /// Bumpless transfer: while another law drives the car (the MPC this PID stands behind),
+    /// set the integral so that the last [`Pid::moment`] would have been `applied_nm`
+    /// (N*m; back-calculation, within the integral's limit), so the PID takes over from
+    /// the moment in use instead of from a stale or wound-up integral.
+    pub fn track(&mut self, applied_nm: f64, e: &Estimate, r: &Reference) {
+        let g = &self.gains;
+        let k = g.schedule(e.vx_mps).max(1e-9);
+        if g.ki <= 0.0 {
+            return;
+        }
+        let b = g.sideslip_threshold * r.sideslip_bound_rad;
+        let excess = e.sideslip_rad - e.sideslip_rad.clamp(-b, b);
+        let yaw = applied_nm - g.sideslip_gain * excess;
+        let integral_term = yaw / k - g.kp * self.last_error - g.kd * self.derivative;
+        let limit = g.integral_limit_nm / (g.ki * k);
+        self.integral = (integral_term / g.ki).clamp(-limit, limit);
+        self.saturated = false;
+    }
+
+    /// Anti-windup: tell the PID what the allocation gave of the moment it asked for (N*m);
+    /// its integral stops growing while the two differ (conditional integration).
+    pub fn note_allocation(&mut self, asked_nm: f64, given_nm: f64) {
+        self.saturated = (given_nm - asked_nm).abs() > 0.1 * asked_nm.abs() + 1.0;
+    }
+
     fn clear(&mut self) {
         self.integral = 0.0;
         self.last_error = 0.0;
@@ -258,7 +283,7 @@ impl Controller for Pid {
         }
         let mz = self.moment(s, &e, &r);
         let a = self.core.allocate(mz, s, driver, &e, &r);
-        self.saturated = (a.yaw_moment_nm - mz).abs() > 0.1 * mz.abs() + 1.0;
+        self.note_allocation(mz, a.yaw_moment_nm);
         a.command
     }
 
@@ -268,5 +293,61 @@ impl Controller for Pid {
 
     fn statistics(&self) -> Vec<Metric> {
         self.core.statistics()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::car::Car;
+    use yawlab_vehicle::load_vehicle;
+
+    fn pid() -> Pid {
+        let car = Car::of(&load_vehicle("sedan").unwrap());
+        let specs = crate::params("pid").unwrap();
+        let p = Params::read("pid", &specs, &toml::Table::new()).unwrap();
+        Pid::new(Core::new(car, &p), &p)
+    }
+
+    #[test]
+    fn tracking_makes_the_takeover_bumpless() {
+        let mut c = pid();
+        let e = Estimate {
+            vx_mps: 25.0,
+            mu: 1.0,
+            ..Estimate::default()
+        };
+        let r = Reference {
+            yaw_rate_radps: 0.3,
+            sideslip_bound_rad: 0.2,
+            deadband_radps: 0.03,
+        };
+        let s = Sensors {
+            yaw_rate_radps: 0.2,
+            ..Sensors::default()
+        };
+        // While another law applies 1500 N*m the PID's output is pulled to it.
+        for _ in 0..20 {
+            c.moment(&s, &e, &r);
+            c.track(1500.0, &e, &r);
+        }
+        let next = c.moment(&s, &e, &r);
+        // One more step of integration of the same error: within ki dt e of the moment.
+        let step = 1.5 * c.gains.ki * 0.01 * 0.07;
+        assert!((next - 1500.0).abs() <= step + 1e-6, "{next}");
+        // Untracked, the same PID would have asked for its own moment.
+        let mut own = pid();
+        let mut m = 0.0;
+        for _ in 0..21 {
+            m = own.moment(&s, &e, &r);
+        }
+        assert!((m - 1500.0).abs() > 500.0, "{m}");
+        // Anti-windup: while the allocation cannot give the moment, the integral holds.
+        let mut held = pid();
+        held.moment(&s, &e, &r);
+        held.note_allocation(5000.0, 100.0);
+        let before = held.integral;
+        held.moment(&s, &e, &r);
+        assert_eq!(held.integral, before);
     }
 }

@@ -40,7 +40,9 @@ fn controllers_hold_the_car_straighter_than_the_passive_car() {
                 heading.abs() < 0.35 * passive_heading.abs(),
                 "{car} {c}: {heading} vs passive {passive_heading}"
             );
-            assert!(peak.abs() < 25.0, "{car} {c}: yaw-rate peak {peak}");
+            // With production sensors the yaw-rate reference carries the steering sensor's
+            // offset and the inertial signals come 10 ms late (ideal sensors: below 20).
+            assert!(peak.abs() < 30.0, "{car} {c}: yaw-rate peak {peak}");
         }
     }
 }

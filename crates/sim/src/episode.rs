@@ -14,7 +14,7 @@ use std::borrow::Borrow;
 use std::sync::Arc;
 
 use yawlab_vehicle::bicycle::SingleTrack;
-use yawlab_vehicle::{Road, Vehicle, VehicleInput, VehicleOutputs, VehicleState};
+use yawlab_vehicle::{Road, Vehicle, VehicleInput, VehicleOutputs, VehicleState, GRAVITY_MPS2};
 
 use crate::controller::{ActuatorCommand, ControllerTelemetry, DriverRequest, Sensors};
 use crate::driver::Driver;
@@ -155,7 +155,9 @@ impl<V: Borrow<Vehicle>, M: ManeuverRef> Episode<V, M> {
         let trace =
             Trace::with_capacity((steps / settings.record_every.max(1) as u64) as usize + 1);
         let mut episode = Self {
-            sensors: settings.sensors.start(),
+            sensors: settings
+                .sensors
+                .start(crate::reference_speed::WheelGeometry::of(vehicle.borrow())),
             vehicle,
             maneuver,
             settings,
@@ -288,11 +290,14 @@ impl<V: Borrow<Vehicle>, M: ManeuverRef> Episode<V, M> {
         if let Some(s) = self.outside_steering.as_mut() {
             self.request.steering_wheel_angle_rad = s.advance(self.settings.dt_s);
         }
-        if !self.k.is_multiple_of(self.control_every) {
+        let instant = self.k.is_multiple_of(self.control_every);
+        if !instant && !self.sensors.delayed() {
             return false;
         }
         let (state, outputs) = (&self.state, &self.outputs);
-        self.reading = self.sensors.measure(&Truth {
+        let (sin_grade, _) = self.road.grade_rad.sin_cos();
+        let (sin_yaw, cos_yaw) = state.yaw_rad.sin_cos();
+        let truth = Truth {
             time_s: state.time_s,
             vx_mps: state.vx_mps,
             yaw_rate_radps: state.yaw_rate_radps,
@@ -301,7 +306,27 @@ impl<V: Borrow<Vehicle>, M: ManeuverRef> Episode<V, M> {
             steering_wheel_angle_rad: self.request.steering_wheel_angle_rad,
             wheel_speed_radps: state.wheel_speed_radps,
             sideslip_rad: state.sideslip_rad(),
-        });
+            roll_rad: state.roll_rad,
+            pitch_rad: state.pitch_rad,
+            // The plant's grade force along world x, in the body's axes.
+            gravity_xy_mps2: (
+                -GRAVITY_MPS2 * sin_grade * cos_yaw,
+                GRAVITY_MPS2 * sin_grade * sin_yaw,
+            ),
+            // What the plant is asked for this step: the driver's request with the held
+            // command.
+            drive_torque_nm: std::array::from_fn(|i| {
+                self.request.drive_torque_nm[i] + self.command.drive_torque_delta_nm[i]
+            }),
+            brake_torque_nm: std::array::from_fn(|i| {
+                (self.request.brake_torque_nm[i] + self.command.brake_torque_delta_nm[i]).max(0.0)
+            }),
+        };
+        if !instant {
+            self.sensors.record(&truth);
+            return false;
+        }
+        self.reading = self.sensors.measure(&truth);
         true
     }
 

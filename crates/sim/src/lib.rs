@@ -6,8 +6,9 @@
 //!   speed controller) and [`OpenLoop`] steering-wheel profiles.
 //! - [`Maneuver`]: the driver's inputs, road, start, course, duration and the maneuver's
 //!   own metrics ([`Report`]).
-//! - [`SensorModel`]: what the controller measures: production sensors (noise, bias,
-//!   quantisation, seeded) or ideal ones (with the true sideslip).
+//! - [`SensorModel`]: what the controller measures: production sensors (noise, offsets,
+//!   drift, quantisation, delay, body-frame accelerations, the speed estimated from the
+//!   wheels; seeded) or ideal ones (with the true sideslip).
 //! - [`Episode`]: the closed loop in progress, advanced one control period at a time with a
 //!   command from outside (an environment's agent); records a [`Trace`] of every channel and
 //!   stops early on a spin or when the maneuver says the car left the course.
@@ -19,6 +20,7 @@ mod driver;
 mod episode;
 mod maneuver;
 mod path;
+pub mod reference_speed;
 mod runner;
 pub mod sensors;
 pub mod signal;

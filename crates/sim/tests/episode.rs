@@ -221,10 +221,12 @@ fn steering_from_outside_is_rate_limited_and_leaves_the_pedals_to_the_driver() {
     // steps of 2 mrad done.
     assert!((at(0.8) - (0.3 - 0.202)).abs() < 1e-9, "{}", at(0.8));
     assert!((at(1.0) + 0.1).abs() < 1e-12, "{}", at(1.0));
-    // The sensors read the wheel at the instant (the default production sensors: within
-    // their noise and quantisation).
+    // The sensors read the wheel (the default production sensors: within their offset and
+    // quantisation; the wheel has stood still for longer than their delay).
     let seen = episode.observation().reading.steering_wheel_angle_rad;
-    assert!((seen + 0.1).abs() < 2e-3, "{seen}");
+    let spec = yawlab_sim::SensorSpec::production();
+    let within = spec.steering_offset_rad + spec.steering_resolution_rad;
+    assert!((seen + 0.1).abs() <= within, "{seen}");
     // The driver still holds 20 m/s.
     assert!(speed.iter().all(|v| (v - 20.0).abs() < 0.3));
 }

@@ -225,6 +225,23 @@ impl Vehicle {
         self.derived.position_m
     }
 
+    /// Steady-state roll of the sprung mass per unit lateral acceleration, rad/(m/s^2):
+    /// `m_s h_phi / (K_phi - m_s g h_phi)` (roll moment balance with gravity's overturning
+    /// term; positive: left side up in a left turn, `a_y > 0`).
+    pub fn roll_gradient_rad_per_mps2(&self) -> f64 {
+        let d = &self.derived;
+        let c = d.sprung_mass_kg * d.roll_arm_m;
+        c / (self.params.suspension.roll_stiffness_nm_per_rad - c * GRAVITY_MPS2)
+    }
+
+    /// Steady-state pitch of the sprung mass per unit longitudinal deceleration,
+    /// rad/(m/s^2): `m_s h_theta / (K_theta - m_s g h_theta)`, so the pitch is this times
+    /// `-a_x` (positive: nose down when braking).
+    pub fn pitch_gradient_rad_per_mps2(&self) -> f64 {
+        let d = &self.derived;
+        let c = d.sprung_mass_kg * d.pitch_arm_m;
+        c / (self.params.suspension.pitch_stiffness_nm_per_rad - c * GRAVITY_MPS2)
+    }
     /// A state driving straight at `speed_mps` along `yaw_rad` from (x, y), wheels rolling
     /// freely, suspension at rest, tire slips zero.
     pub fn initial_state(&self, speed_mps: f64, x_m: f64, y_m: f64, yaw_rad: f64) -> VehicleState {
