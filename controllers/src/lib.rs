@@ -44,7 +44,7 @@ pub const CONTROLLERS: [(&str, &str); 4] = [
     ),
     (
         "mpc",
-        "torque-vectoring LTV MPC on the single-track model with the car's Magic Formula axle forces, one clarabel QP per step",
+        "torque-vectoring LTV MPC: single-track motion with each wheel's force at combined slip from the car's tires, actuator lags and the sensors' delay, optional integrated steering; one clarabel QP per step",
     ),
 ];
 

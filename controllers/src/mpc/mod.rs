@@ -79,11 +79,12 @@ use crate::config::{ParamSpec, Params};
 use crate::core::{Core, Reference};
 use crate::estimator::Estimate;
 use crate::pid::Pid;
+use model::NW as NU;
 use model::{OperatingPoint, NX};
-use qp::{build_a, build_p, Layout, Slots, Weights, NU};
+use qp::{build_a, build_p, Layout, Slots, Weights, STEER};
 
 /// The MPC's own parameters (after [`crate::core::COMMON_PARAMS`]).
-pub const PARAMS: [ParamSpec; 13] = [
+pub const PARAMS: [ParamSpec; 18] = [
     ParamSpec::integer("horizon", 20, 2, 200, "prediction horizon, control steps"),
     ParamSpec::integer("input_blocks", 4, 1, 200, "free input moves over the horizon (move blocking: the first free step alone, the rest in equal blocks)"),
     ParamSpec::integer("delay_steps", 1, 0, MAX_DELAY as i64, "control steps from the measurement to the command taking effect (production sensors: 10 ms, one step at 100 Hz; ideal sensors: 0)"),
@@ -97,6 +98,11 @@ pub const PARAMS: [ParamSpec; 13] = [
     ParamSpec::integer("max_iter", 50, 5, 1000, "solver iteration budget per step"),
     ParamSpec::choice("steering", "held", &["held", "extrapolated"], "the driver's steering over the horizon"),
     ParamSpec::choice("fallback", "pid", &["pid", "none"], "command when the QP is not solved (the PID's own parameters from a [fallback_pid] table)"),
+    ParamSpec::flag("steer", false, "integrated steering: a front road-wheel steering addition as a decision variable, blended with the wheel forces"),
+    ParamSpec::number("steer_max_deg", "deg", 3.0, 0.0, 10.0, "largest steering addition, at the road wheels"),
+    ParamSpec::number("steer_rate_degps", "deg/s", 40.0, 1.0, 1000.0, "largest rate of the steering addition, at the road wheels"),
+    ParamSpec::number("r_steer", "1/rad^2", 5000.0, 0.0, 1e9, "weight on the steering addition per step"),
+    ParamSpec::number("r_steer_rate", "1/rad^2", 1000.0, 0.0, 1e9, "weight on the steering addition's change per step"),
 ];
 
 /// Largest `delay_steps`.
@@ -126,6 +132,8 @@ struct Actuation {
     sent_kn: [[f64; NU]; MAX_DELAY],
     /// The yaw-control part of the last command (without the understeer braking), kN.
     last_yaw_kn: [f64; NU],
+    /// The steering additions sent at the last call (index 0) and before, rad.
+    steer_sent_rad: [f64; MAX_DELAY],
 }
 
 /// The torque-vectoring MPC.
@@ -144,6 +152,10 @@ pub struct Mpc {
     q: Vec<f64>,
     b: Vec<f64>,
     slots: Slots,
+    /// Largest steering addition, rad, and its rate, rad/s.
+    steer_limits: (f64, f64),
+    r_steer_rate: f64,
+    peak_steer_rad: f64,
     /// Per wheel `exp(-dt / tau)` of its actuator's lag over one control period.
     lag_decay: [f64; NU],
     /// Per wheel the actuator's time constant, s.
@@ -192,9 +204,16 @@ impl Mpc {
             q_sideslip: p.number("q_sideslip"),
             r_force: p.number("r_force"),
             r_rate: p.number("r_rate"),
+            r_steer: p.number("r_steer"),
+            r_steer_rate: p.number("r_steer_rate"),
             slack_quadratic: p.number("slack_quadratic"),
         };
-        let layout = Layout::new(n, p.integer("delay_steps"), p.integer("input_blocks"));
+        let layout = Layout::new(
+            n,
+            p.integer("delay_steps"),
+            p.integer("input_blocks"),
+            p.flag("steer"),
+        );
         let pm = build_p(&layout, &w);
         let (a, slots) = build_a(&layout);
         let q = vec![0.0; a.n];
@@ -247,6 +266,12 @@ impl Mpc {
             q,
             b,
             slots,
+            steer_limits: (
+                p.number("steer_max_deg").to_radians(),
+                p.number("steer_rate_degps").to_radians(),
+            ),
+            r_steer_rate: w.r_steer_rate,
+            peak_steer_rad: 0.0,
             lag_decay,
             time_constant_s,
             actuation: Actuation::default(),
@@ -292,7 +317,7 @@ impl Mpc {
             vx_mps: e.vx_mps,
             sideslip_rad: e.sideslip_rad,
             yaw_rate_radps: s.yaw_rate_radps,
-            road_wheel_angle_rad: e.road_wheel_angle_rad,
+            road_wheel_angle_rad: e.road_wheel_angle_rad + self.actuation.steer_sent_rad[0],
             wheel_load_n: e.wheel_load_n,
             mu: e.mu,
             driver_force_n: self.core.allocator.driver_force_n(&effective),
@@ -334,8 +359,12 @@ impl Mpc {
                     }
                 }
                 if k >= delay {
+                    let nu = self.layout.nu;
                     for i in 0..NU {
-                        self.a.nzval[self.slots.bd[k][j * NU + i]] = -m.bd[(j, i)];
+                        self.a.nzval[self.slots.bd[k][j * nu + i]] = -m.bd[(j, i)];
+                    }
+                    if self.layout.steers() {
+                        self.a.nzval[self.slots.bd[k][j * nu + STEER]] = -m.bd_delta[j];
                     }
                 }
             }
@@ -353,10 +382,16 @@ impl Mpc {
             // The driver's road-wheel angle at step k, from the measurement's instant.
             let d = rate * dt * k as f64;
             let mut c = m.cd + m.bd_delta * d;
+            // The steering addition is an input about the one applied now (the operating
+            // point's road-wheel angle includes it).
+            let steer_now = self.actuation.steer_sent_rad[0];
             if k < delay {
                 let sent = self.actuation.sent_kn[delay - 1 - k];
                 let extra: SVector<f64, NU> = SVector::from_fn(|i, _| sent[i] - known_kn[i]);
                 c += m.bd * extra;
+                c += m.bd_delta * (self.actuation.steer_sent_rad[delay - 1 - k] - steer_now);
+            } else if self.layout.steers() {
+                c -= m.bd_delta * steer_now;
             }
             if k == 0 {
                 c += ax0;
@@ -372,11 +407,34 @@ impl Mpc {
         // undo the understeer intervention).
         let kn: [(f64, f64); NU] = bounds.map(|(lo, hi)| (lo / 1000.0, hi / 1000.0));
         let l = &self.layout;
+        let (steer_max, steer_rate) = self.steer_limits;
+        let last_steer = self.actuation.steer_sent_rad[0];
         for j in 0..l.blocks() {
             for (i, (lo, hi)) in kn.iter().enumerate() {
-                let row = l.row_bounds() + 2 * (NU * j + i);
+                let row = l.row_bounds() + 2 * (l.nu * j + i);
                 self.b[row] = *hi;
                 self.b[row + 1] = -*lo;
+            }
+            if l.steers() {
+                // Within the limit; the first move within one period's rate of the last.
+                let step = steer_rate * dt;
+                let (lo, hi) = if j == 0 {
+                    (
+                        (last_steer - step).max(-steer_max),
+                        (last_steer + step).min(steer_max),
+                    )
+                } else {
+                    (-steer_max, steer_max)
+                };
+                let row = l.row_bounds() + 2 * (l.nu * j + STEER);
+                self.b[row] = hi;
+                self.b[row + 1] = -lo;
+                if j >= 1 {
+                    let gap = (l.block_start[j] - l.block_start[j - 1]) as f64;
+                    let row = l.row_steer_rate() + 2 * (j - 1);
+                    self.b[row] = step * gap;
+                    self.b[row + 1] = step * gap;
+                }
             }
         }
         self.b[l.row_sideslip()..l.rows() - 1].fill(r.sideslip_bound_rad);
@@ -400,6 +458,13 @@ impl Mpc {
                     0.0
                 };
                 self.q[l.col_u(j, i)] = rate + brake;
+            }
+            if l.steers() {
+                self.q[l.col_u(j, STEER)] = if j == 0 {
+                    -2.0 * self.r_steer_rate * last_steer
+                } else {
+                    0.0
+                };
             }
         }
         let mut trajectory = std::mem::take(&mut self.reference);
@@ -428,8 +493,11 @@ impl Mpc {
 
     /// Remember the command sent (its force changes, N, and the understeer braking in it,
     /// kN): the actuator states move on one period.
-    fn sent(&mut self, force_change_n: [f64; NU], known_kn: [f64; NU]) {
+    fn sent(&mut self, force_change_n: [f64; NU], known_kn: [f64; NU], steer_rad: f64) {
+        self.peak_steer_rad = self.peak_steer_rad.max(steer_rad.abs());
         let a = &mut self.actuation;
+        a.steer_sent_rad.copy_within(0..MAX_DELAY - 1, 1);
+        a.steer_sent_rad[0] = steer_rad;
         let sent: [f64; NU] = force_change_n.map(|f| f / 1000.0);
         let next: [f64; NU] = std::array::from_fn(|i| {
             let phi = self.lag_decay[i];
@@ -440,6 +508,13 @@ impl Mpc {
         a.sent_kn.copy_within(0..MAX_DELAY - 1, 1);
         a.sent_kn[0] = sent;
         a.last_yaw_kn = std::array::from_fn(|i| sent[i] - known_kn[i]);
+    }
+
+    /// The steering addition when the QP does not set it: back toward none at its rate.
+    fn steer_released(&self) -> f64 {
+        let last = self.actuation.steer_sent_rad[0];
+        let step = self.steer_limits.1 * self.core.dt_s;
+        last - last.clamp(-step, step)
     }
 
     /// Bumpless transfer: the fallback PID's integrator follows the moment applied.
@@ -463,16 +538,18 @@ impl Mpc {
         self.core.telemetry.solver_status = 3.0;
         match pid_moment_nm {
             Some(mz) => {
-                let a = self.core.allocate(mz, s, driver, e, r);
+                let mut a = self.core.allocate(mz, s, driver, e, r);
                 if let Some(pid) = self.fallback_pid.as_mut() {
                     pid.note_allocation(mz, a.yaw_moment_nm);
                 }
-                self.sent(a.force_change_n, known_kn);
+                a.command.steer_addition_rad = self.steer_released();
+                self.sent(a.force_change_n, known_kn, a.command.steer_addition_rad);
                 a.command
             }
             None => {
-                let a = self.core.finish(0.0, [0.0; NU], s, driver, e, r);
-                self.sent(a.force_change_n, known_kn);
+                let mut a = self.core.finish(0.0, [0.0; NU], s, driver, e, r);
+                a.command.steer_addition_rad = self.steer_released();
+                self.sent(a.force_change_n, known_kn, a.command.steer_addition_rad);
                 a.command
             }
         }
@@ -498,6 +575,7 @@ impl Controller for Mpc {
             p.reset();
         }
         self.actuation = Actuation::default();
+        self.peak_steer_rad = 0.0;
         self.last_delta = None;
         self.last_solved = None;
         self.last_model = None;
@@ -536,9 +614,10 @@ impl Controller for Mpc {
             && (e.sideslip_rad - beta_ref).abs() <= 0.5 * bound;
         if quiet {
             self.tally.idle += 1;
-            let a = self.core.finish(0.0, [0.0; NU], s, driver, &e, &r);
+            let mut a = self.core.finish(0.0, [0.0; NU], s, driver, &e, &r);
             self.track(&a, &e, &r);
-            self.sent(a.force_change_n, known_kn);
+            a.command.steer_addition_rad = self.steer_released();
+            self.sent(a.force_change_n, known_kn, a.command.steer_addition_rad);
             return a.command;
         }
         let bounds = match self.update_problem(s, driver, &e, &r, known_kn) {
@@ -557,8 +636,14 @@ impl Controller for Mpc {
         self.core.telemetry.solver_time_s = sol.solve_time;
         let status = sol.status;
         let u: [f64; NU] = std::array::from_fn(|i| sol.x[self.layout.col_u(0, i)]);
+        let sol_steer = if self.layout.steers() {
+            sol.x[self.layout.col_u(0, STEER)]
+        } else {
+            0.0
+        };
         let usable = matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved)
-            && u.iter().all(|v| v.is_finite());
+            && u.iter().all(|v| v.is_finite())
+            && sol_steer.is_finite();
         match status {
             SolverStatus::Solved => self.tally.solved += 1,
             SolverStatus::AlmostSolved => self.tally.almost += 1,
@@ -576,7 +661,14 @@ impl Controller for Mpc {
         let df: [f64; NU] = std::array::from_fn(|i| u[i].clamp(bounds[i].0, bounds[i].1) * 1000.0);
         let arms = self.core.car.yaw_arms_m(e.road_wheel_angle_rad);
         let requested: f64 = (0..NU).map(|i| arms[i] * df[i]).sum();
-        let a = self.core.finish(requested, df, s, driver, &e, &r);
+        let mut a = self.core.finish(requested, df, s, driver, &e, &r);
+        if self.layout.steers() {
+            let (max, rate) = self.steer_limits;
+            let last = self.actuation.steer_sent_rad[0];
+            let step = rate * self.core.dt_s;
+            let steer = sol_steer.clamp((last - step).max(-max), (last + step).min(max));
+            a.command.steer_addition_rad = steer;
+        }
         self.last_solved = Some(SolvedStep {
             bounds_n: bounds.map(|(lo, hi)| (lo * 1000.0, hi * 1000.0)),
             solution_n: u.map(|v| v * 1000.0),
@@ -584,7 +676,7 @@ impl Controller for Mpc {
             applied_bounds_n: a.bounds_n,
         });
         self.track(&a, &e, &r);
-        self.sent(a.force_change_n, known_kn);
+        self.sent(a.force_change_n, known_kn, a.command.steer_addition_rad);
         a.command
     }
 
@@ -620,6 +712,11 @@ impl Controller for Mpc {
                 "solves longer than the control period",
                 t.over_period as f64,
                 "",
+            ),
+            Metric::info(
+                "peak |steering addition|",
+                self.peak_steer_rad.to_degrees(),
+                "deg",
             ),
         ]);
         m

@@ -1,26 +1,30 @@
 //! The MPC's QP: where each variable and constraint sits, and the constant matrices.
 //!
-//! Variables `z = [v_0 .. v_{B-1}, x_1 .. x_N, s]`: [`NU`] inputs per input block (move
-//! blocking), [`NX`] states per step, one sideslip slack. Rows: the dynamics (equalities,
-//! `NX` per step), then two bounds per input and block, two sideslip rows per step and
-//! `s >= 0` (nonnegative cone). The first `delay` steps of the horizon carry no free input:
+//! Variables `z = [v_0 .. v_{B-1}, x_1 .. x_N, s]`: the four wheels' inputs per input block
+//! (move blocking), and with integrated steering a fifth, the front steering addition;
+//! [`NX`] states per step, one sideslip slack. Rows: the dynamics (equalities, `NX` per
+//! step), then two bounds per input and block, with steering two rate rows per block after
+//! the first, two sideslip rows per step and `s >= 0` (nonnegative cone). The first `delay` steps of the horizon carry no free input:
 //! the commands already sent act there (the measurement is that much older than the
 //! command).
 
 use clarabel::algebra::CscMatrix;
 
-use super::model::NX;
+use super::model::{NW, NX};
 
-/// Inputs per block: the four wheels' force changes.
-pub const NU: usize = 4;
+/// Most inputs per block: the four wheels' force changes and the steering addition.
+pub const NU_MAX: usize = NW + 1;
+/// Index of the steering input within a block.
+pub const STEER: usize = NW;
 
 /// Where the model's entries sit in the constraint matrix's nonzeros.
 #[derive(Clone, Debug)]
 pub struct Slots {
     /// For each step k >= 1, the nonzero indices of -Ad (row-major).
     pub ad: Vec<[usize; NX * NX]>,
-    /// For each step k >= delay, the nonzero indices of -Bd (row-major); unused before.
-    pub bd: Vec<[usize; NX * NU]>,
+    /// For each step k >= delay, the nonzero indices of -Bd (row-major, `nu` inputs per
+    /// row); unused before.
+    pub bd: Vec<[usize; NX * NU_MAX]>,
 }
 
 /// The QP's layout: horizon, delay, input blocks, and where each variable and row is.
@@ -32,12 +36,14 @@ pub struct Layout {
     pub delay: usize,
     /// First step of each input block (the first block is step `delay` alone).
     pub block_start: Vec<usize>,
+    /// Inputs per block: 4, or 5 with the steering addition.
+    pub nu: usize,
 }
 
 impl Layout {
     /// A horizon of `n` steps, the first `delay` of them fixed, the rest in `blocks` input
-    /// blocks (at most one per free step).
-    pub fn new(n: usize, delay: usize, blocks: usize) -> Self {
+    /// blocks (at most one per free step), with or without the steering input.
+    pub fn new(n: usize, delay: usize, blocks: usize, steer: bool) -> Self {
         let delay = delay.min(n - 1);
         let free = n - delay;
         let blocks = blocks.clamp(1, free);
@@ -54,7 +60,13 @@ impl Layout {
             n,
             delay,
             block_start,
+            nu: if steer { NW + 1 } else { NW },
         }
+    }
+
+    /// True with the steering input.
+    pub fn steers(&self) -> bool {
+        self.nu > NW
     }
 
     /// Number of input blocks.
@@ -75,17 +87,17 @@ impl Layout {
 
     /// Column of input i of block j.
     pub fn col_u(&self, j: usize, i: usize) -> usize {
-        NU * j + i
+        self.nu * j + i
     }
 
     /// Column of state c at step k (1..=n).
     pub fn col_x(&self, k: usize, c: usize) -> usize {
-        NU * self.blocks() + NX * (k - 1) + c
+        self.nu * self.blocks() + NX * (k - 1) + c
     }
 
     /// Column of the sideslip slack.
     pub fn col_s(&self) -> usize {
-        NU * self.blocks() + NX * self.n
+        self.nu * self.blocks() + NX * self.n
     }
 
     /// Number of variables.
@@ -98,9 +110,19 @@ impl Layout {
         NX * self.n
     }
 
+    /// First row of the steering rate rows (two per block after the first).
+    pub fn row_steer_rate(&self) -> usize {
+        self.row_bounds() + 2 * self.nu * self.blocks()
+    }
+
     /// First row of the sideslip rows.
     pub fn row_sideslip(&self) -> usize {
-        self.row_bounds() + 2 * NU * self.blocks()
+        let rate_rows = if self.steers() {
+            2 * (self.blocks() - 1)
+        } else {
+            0
+        };
+        self.row_steer_rate() + rate_rows
     }
 
     /// Number of rows.
@@ -136,7 +158,8 @@ pub fn build_a(l: &Layout) -> (CscMatrix<f64>, Slots) {
     let n = l.n;
     let mut t: Vec<(usize, usize, f64)> = Vec::new();
     let mut ad_at = vec![[0usize; NX * NX]; n];
-    let mut bd_at = vec![[0usize; NX * NU]; n];
+    let nu = l.nu;
+    let mut bd_at = vec![[0usize; NX * NU_MAX]; n];
     for k in 0..n {
         for j in 0..NX {
             let row = NX * k + j;
@@ -148,18 +171,28 @@ pub fn build_a(l: &Layout) -> (CscMatrix<f64>, Slots) {
                 }
             }
             if let Some(block) = l.block_of(k) {
-                for i in 0..NU {
-                    bd_at[k][j * NU + i] = t.len();
+                for i in 0..nu {
+                    bd_at[k][j * nu + i] = t.len();
                     t.push((row, l.col_u(block, i), 0.0));
                 }
             }
         }
     }
     for j in 0..l.blocks() {
-        for i in 0..NU {
-            let row = l.row_bounds() + 2 * (NU * j + i);
+        for i in 0..nu {
+            let row = l.row_bounds() + 2 * (nu * j + i);
             t.push((row, l.col_u(j, i), 1.0));
             t.push((row + 1, l.col_u(j, i), -1.0));
+        }
+    }
+    if l.steers() {
+        // |v_j - v_{j-1}| of the steering, rows (+, -) per block after the first.
+        for j in 1..l.blocks() {
+            let row = l.row_steer_rate() + 2 * (j - 1);
+            t.push((row, l.col_u(j, STEER), 1.0));
+            t.push((row, l.col_u(j - 1, STEER), -1.0));
+            t.push((row + 1, l.col_u(j, STEER), -1.0));
+            t.push((row + 1, l.col_u(j - 1, STEER), 1.0));
         }
     }
     for k in 1..=n {
@@ -189,6 +222,10 @@ pub struct Weights {
     pub r_force: f64,
     /// On each input's change between blocks, 1/kN^2.
     pub r_rate: f64,
+    /// On the steering addition, 1/rad^2.
+    pub r_steer: f64,
+    /// On the steering addition's change between blocks, 1/rad^2.
+    pub r_steer_rate: f64,
     /// Quadratic on the slack, 1/rad^2.
     pub slack_quadratic: f64,
 }
@@ -198,15 +235,20 @@ pub fn build_p(l: &Layout, w: &Weights) -> CscMatrix<f64> {
     let mut t: Vec<(usize, usize, f64)> = Vec::new();
     let b = l.blocks();
     for j in 0..b {
-        for i in 0..NU {
+        for i in 0..l.nu {
             let c = l.col_u(j, i);
+            let (size, rate) = if i == STEER {
+                (w.r_steer, w.r_steer_rate)
+            } else {
+                (w.r_force, w.r_rate)
+            };
             // Rate terms: block j against the one before it (or the last command), and
             // against the next one.
             let rate_terms = if j + 1 < b { 2.0 } else { 1.0 };
-            let force = w.r_force * l.block_len(j) as f64;
-            t.push((c, c, 2.0 * force + 2.0 * w.r_rate * rate_terms));
+            let own = size * l.block_len(j) as f64;
+            t.push((c, c, 2.0 * own + 2.0 * rate * rate_terms));
             if j >= 1 {
-                t.push((l.col_u(j - 1, i), c, -2.0 * w.r_rate));
+                t.push((l.col_u(j - 1, i), c, -2.0 * rate));
             }
         }
     }
@@ -224,14 +266,19 @@ mod tests {
 
     #[test]
     fn blocks_start_after_the_delay_and_cover_the_horizon() {
-        let l = Layout::new(20, 1, 4);
+        let l = Layout::new(20, 1, 4, false);
         assert_eq!(l.block_start, vec![1, 2, 8, 14]);
         assert_eq!(l.block_of(0), None);
         assert_eq!(l.block_of(1), Some(0));
         assert_eq!(l.block_of(19), Some(3));
         assert_eq!((0..l.blocks()).map(|j| l.block_len(j)).sum::<usize>(), 19);
-        let l = Layout::new(20, 0, 4);
+        let l = Layout::new(20, 0, 4, true);
         assert_eq!(l.block_start[0], 0);
         assert_eq!((0..l.blocks()).map(|j| l.block_len(j)).sum::<usize>(), 20);
+        // The steering input after the wheels', its rate rows before the sideslip rows.
+        assert_eq!((l.nu, l.col_u(1, STEER)), (5, 9));
+        assert_eq!(l.row_sideslip() - l.row_steer_rate(), 2 * (l.blocks() - 1));
+        let (a, _) = build_a(&l);
+        assert_eq!((a.m, a.n), (l.rows(), l.cols()));
     }
 }
