@@ -59,3 +59,63 @@ fn the_estimate_follows_the_true_sideslip() {
         }
     }
 }
+
+/// Sideslip and friction estimates on dry, wet and snow, over five sensor seeds: the sine
+/// with dwell's trace run (the single run) with the PID; the friction estimate's error is
+/// taken where the car uses more than 80 % of the road's friction.
+#[test]
+fn estimates_on_dry_wet_and_snow_over_seeds() {
+    use yawlab_sim::{RunSettings, SensorModel};
+    let v = vehicle("sedan");
+    for mu in [1.0, 0.6, 0.3] {
+        let m = maneuver(
+            "sine_with_dwell",
+            &v,
+            ManeuverOptions {
+                mu: Some(mu),
+                ..ManeuverOptions::default()
+            },
+        );
+        let (mut worst_rms, mut worst_mu) = (0.0f64, 0.0f64);
+        for seed in 0..5 {
+            let mut c = yawlab_controllers::build("pid", &v, &toml::Table::new()).unwrap();
+            let settings = RunSettings {
+                sensors: SensorModel::production(seed),
+                ..RunSettings::default()
+            };
+            let r = yawlab_sim::run(&v, &*m, &mut *c, &settings);
+            let (rms, peak, truth) = errors(&r);
+            // The friction estimate where the car uses most of the road's friction.
+            let est = r.trace.channel("controller_mu_estimate");
+            let ax = r.trace.channel("ax_mps2");
+            let ay = r.trace.channel("ay_mps2");
+            let (mut se, mut n) = (0.0, 0.0);
+            for k in 0..est.len() {
+                let used = ax[k].hypot(ay[k]) / 9.81;
+                if used > 0.8 * mu {
+                    se += (est[k] - mu).powi(2);
+                    n += 1.0;
+                }
+            }
+            let mu_rms = if n > 0.0 { (se / n).sqrt() } else { 0.0 };
+            eprintln!(
+                "sedan mu {mu} seed {seed}: sideslip error RMS {:.2} deg, peak {:.2} deg (truth \
+                 RMS {:.2} deg); friction estimate RMS error {mu_rms:.3} over {n} samples at the \
+                 limit",
+                rms.to_degrees(),
+                peak.to_degrees(),
+                truth.to_degrees()
+            );
+            worst_rms = worst_rms.max(rms);
+            worst_mu = worst_mu.max(mu_rms);
+        }
+        eprintln!(
+            "sedan mu {mu}: worst sideslip RMS {:.2} deg, worst friction RMS {worst_mu:.3}",
+            worst_rms.to_degrees()
+        );
+        // Measured: sideslip 0.30 / 0.30 / 0.36 deg, friction 0.12 / 0.05 / 0.09 (dry, wet,
+        // snow; worst of five seeds).
+        assert!(worst_rms < 0.5f64.to_radians(), "mu {mu}: {worst_rms}");
+        assert!(worst_mu < 0.15, "mu {mu}: friction RMS error {worst_mu}");
+    }
+}
