@@ -10,6 +10,7 @@
 //! - [`plot_data`]: what a run's report section plots, kept from its trace.
 //! - [`results`]: `results.json`, versioned, read back for baselines.
 //! - [`baseline`]: what changed against an earlier benchmark, regressions first.
+//! - [`harm`]: do no harm, each controlled run against the passive car's.
 //! - [`matrix`]: verdicts, the summary matrix and the ranking, for the reports.
 //! - [`markdown`]: the Markdown report, `report.md`.
 //! - [`html`]: the page, `index.html`, with [`svg`] plots.
@@ -18,6 +19,7 @@
 
 pub mod baseline;
 pub mod grid;
+pub mod harm;
 pub mod html;
 pub mod markdown;
 pub mod matrix;

@@ -16,6 +16,69 @@ fn cell(text: &str) -> String {
         .replace('|', "\\|")
 }
 
+/// The do-no-harm section: every controlled run against the passive car's (when the grid has
+/// the passive car).
+fn harm_section(md: &mut String, results: &Results) {
+    if !results
+        .runs
+        .iter()
+        .any(|r| r.cell.controller.kind == "none")
+    {
+        return;
+    }
+    let harms = crate::harm::harms(&results.runs);
+    let unexplained = harms.iter().filter(|h| h.unexplained()).count();
+    let _ = writeln!(
+        md,
+        "## Do no harm\n\nEach controlled run against the passive car's run of the same \
+         cell: {} findings, {unexplained} of them not a documented trade-off.\n",
+        harms.len()
+    );
+    if harms.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        md,
+        "| run | what | passive | controlled | trade-off |\n|---|---|---|---|---|"
+    );
+    for h in &harms {
+        let (what, passive, controlled, why) = match &h.kind {
+            crate::harm::HarmKind::Ending {
+                passive,
+                controlled,
+            } => (
+                "ending".to_string(),
+                passive.clone(),
+                controlled.clone(),
+                "",
+            ),
+            crate::harm::HarmKind::Verdict => {
+                ("verdict".to_string(), "pass".into(), "FAIL".into(), "")
+            }
+            crate::harm::HarmKind::Criterion {
+                name,
+                values,
+                trade_off,
+            } => (
+                name.clone(),
+                format_value(values.0),
+                format_value(values.1),
+                trade_off.unwrap_or(""),
+            ),
+        };
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} |",
+            cell(&h.run),
+            cell(&what),
+            cell(&passive),
+            cell(&controlled),
+            cell(if why.is_empty() { "no" } else { why })
+        );
+    }
+    let _ = writeln!(md);
+}
+
 /// The Markdown report of `results`, with the changes against a baseline if given.
 pub fn report(results: &Results, changes: Option<&[Change]>) -> String {
     let mut md = String::new();
@@ -58,6 +121,7 @@ pub fn report(results: &Results, changes: Option<&[Change]>) -> String {
             let _ = writeln!(md);
         }
     }
+    harm_section(&mut md, results);
     let _ = writeln!(
         md,
         "## Ranking\n\nScore: the share of a controller's judged runs (those with a criterion, \

@@ -1,0 +1,161 @@
+//! Do no harm: each controlled run against the passive car's run of the same cell (same
+//! maneuver, vehicle, road and speed). A controller does harm when
+//!
+//! - its run ends worse: the car spins or leaves the course where the passive car did not;
+//! - its verdict is lost: the passive car passes the maneuver and the controlled car fails
+//!   it;
+//! - a criterion is lost: the passive car meets it, the controlled car does not.
+//!
+//! A lost criterion is a trade-off, not harm, when it is one of the [`TRADE_OFFS`] (each with
+//! its physics) and the controller fixes, in the same run, a criterion the passive car
+//! failed, or the passive car's spin.
+
+use std::collections::HashMap;
+
+use crate::runner::RunRecord;
+use crate::summary::Summary;
+
+/// Criteria a controller may lose for one it fixes: (maneuver, a part of the criterion's
+/// name, why).
+pub const TRADE_OFFS: [(&str, &str, &str); 2] = [
+    (
+        "split_mu_braking",
+        "lateral deviation at stop",
+        "the passive car spins and stops sideways within about 1.5 m of its line; kept from \
+         spinning by the controller but with nobody steering, the controlled car keeps some \
+         of its heading change (10-17 deg) and drifts off the 7 m wide area as it stops",
+    ),
+    (
+        "sine_with_dwell",
+        "lateral displacement",
+        "the yaw control brakes the outer front wheel against the oversteer of the dwell \
+         (which fixes the yaw-rate ratios the passive car fails); that braking takes speed and \
+         front lateral force in the first 1.07 s, and on split or low friction near the limit \
+         the displacement falls below 1.83 m",
+    ),
+];
+
+/// What kind of harm.
+#[derive(Clone, Debug, PartialEq)]
+pub enum HarmKind {
+    /// The controlled run spun or left the course; the passive run did not.
+    Ending {
+        /// The passive run's ending.
+        passive: String,
+        /// The controlled run's ending.
+        controlled: String,
+    },
+    /// The passive car passed, the controlled car failed.
+    Verdict,
+    /// A criterion the passive car met and the controlled car did not.
+    Criterion {
+        /// The criterion's metric name.
+        name: String,
+        /// The passive and the controlled value, in the metric's unit.
+        values: (f64, f64),
+        /// Why it is a trade-off, when it is one (a [`TRADE_OFFS`] entry, with a criterion
+        /// the passive car failed fixed in the same run).
+        trade_off: Option<&'static str>,
+    },
+}
+
+/// One controlled run that did harm.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Harm {
+    /// The controlled run's id.
+    pub run: String,
+    /// What it did.
+    pub kind: HarmKind,
+}
+
+impl Harm {
+    /// True for harm that is not a documented trade-off.
+    pub fn unexplained(&self) -> bool {
+        !matches!(
+            self.kind,
+            HarmKind::Criterion {
+                trade_off: Some(_),
+                ..
+            }
+        )
+    }
+}
+
+fn bad(ending: &str) -> bool {
+    matches!(ending, "spun" | "left_course")
+}
+
+/// The criteria of a run that have a verdict, by name.
+fn verdicts(s: &Summary) -> HashMap<&str, (bool, f64)> {
+    s.metrics
+        .iter()
+        .filter_map(|m| m.pass.map(|p| (m.name.as_str(), (p, m.value))))
+        .collect()
+}
+
+/// Every harm of the controlled runs of `records` against their passive runs (controller
+/// kind `none`); cells without a passive run are not judged.
+pub fn harms(records: &[RunRecord]) -> Vec<Harm> {
+    let key = |r: &RunRecord| {
+        let c = &r.cell;
+        (
+            c.maneuver.clone(),
+            c.vehicle.clone(),
+            c.road.name(),
+            c.speed.name(),
+        )
+    };
+    let passive: HashMap<_, &Summary> = records
+        .iter()
+        .filter(|r| r.cell.controller.kind == "none")
+        .filter_map(|r| r.summary().map(|s| (key(r), s)))
+        .collect();
+    let mut out = Vec::new();
+    for r in records.iter().filter(|r| r.cell.controller.kind != "none") {
+        let (Some(s), Some(p)) = (r.summary(), passive.get(&key(r))) else {
+            continue;
+        };
+        if bad(&s.ending) && !bad(&p.ending) {
+            out.push(Harm {
+                run: r.id.clone(),
+                kind: HarmKind::Ending {
+                    passive: p.ending.clone(),
+                    controlled: s.ending.clone(),
+                },
+            });
+        }
+        if p.passed == Some(true) && s.passed == Some(false) {
+            out.push(Harm {
+                run: r.id.clone(),
+                kind: HarmKind::Verdict,
+            });
+        }
+        let (pv, sv) = (verdicts(p), verdicts(s));
+        // What the controller fixes: a criterion the passive car failed, or its spin.
+        let fixes = pv
+            .iter()
+            .any(|(name, (pass, _))| !pass && sv.get(name).is_some_and(|(p, _)| *p))
+            || (p.ending == "spun" && s.ending != "spun");
+        let mut lost: Vec<_> = sv
+            .iter()
+            .filter(|(name, (pass, _))| !pass && pv.get(*name).is_some_and(|(p, _)| *p))
+            .collect();
+        lost.sort_by(|a, b| a.0.cmp(b.0));
+        for (name, (_, value)) in lost {
+            let trade_off = TRADE_OFFS
+                .iter()
+                .find(|(m, part, _)| *m == r.cell.maneuver && name.contains(part))
+                .filter(|_| fixes)
+                .map(|(_, _, why)| *why);
+            out.push(Harm {
+                run: r.id.clone(),
+                kind: HarmKind::Criterion {
+                    name: name.to_string(),
+                    values: (pv[name].1, *value),
+                    trade_off,
+                },
+            });
+        }
+    }
+    out
+}
