@@ -205,6 +205,16 @@ fn at_small_slip_the_model_is_the_linear_single_track_model() {
                 );
             }
         }
+        // The steering addition's slope over 2 deg: never steeper than the tangent, within
+        // 25 % of it straight ahead (the seed car's PAC89 tires are 19 % below it at 2 deg).
+        for i in 0..2 {
+            let w = m.wheels[i];
+            assert!(w.secant_n_per_rad.abs() <= w.dfy_dalpha_n_per_rad.abs() + 1e-9);
+            assert!(
+                w.secant_n_per_rad.abs() > 0.75 * w.dfy_dalpha_n_per_rad.abs(),
+                "{name}: {w:?}"
+            );
+        }
         // Steering: the single-track model's B column (per rad), in beta.
         let (bb, br) = (b[(0, 0)] / speed, b[(1, 0)]);
         assert!(

@@ -364,7 +364,7 @@ impl Mpc {
                         self.a.nzval[self.slots.bd[k][j * nu + i]] = -m.bd[(j, i)];
                     }
                     if self.layout.steers() {
-                        self.a.nzval[self.slots.bd[k][j * nu + STEER]] = -m.bd_delta[j];
+                        self.a.nzval[self.slots.bd[k][j * nu + STEER]] = -m.bd_steer[j];
                     }
                 }
             }
@@ -389,9 +389,9 @@ impl Mpc {
                 let sent = self.actuation.sent_kn[delay - 1 - k];
                 let extra: SVector<f64, NU> = SVector::from_fn(|i, _| sent[i] - known_kn[i]);
                 c += m.bd * extra;
-                c += m.bd_delta * (self.actuation.steer_sent_rad[delay - 1 - k] - steer_now);
+                c += m.bd_steer * (self.actuation.steer_sent_rad[delay - 1 - k] - steer_now);
             } else if self.layout.steers() {
-                c -= m.bd_delta * steer_now;
+                c -= m.bd_steer * steer_now;
             }
             if k == 0 {
                 c += ax0;

@@ -55,6 +55,8 @@ pub const NX: usize = 6;
 pub const NW: usize = 4;
 /// Largest |dFy/dFx| the linearisation keeps, dimensionless.
 pub const MAX_FORCE_COUPLING: f64 = 3.0;
+/// The slip-angle change over which the steering input's slope is taken, rad (2 deg).
+pub const STEER_SECANT_RAD: f64 = 0.035;
 /// Shortest actuator time constant the model uses, s (a lag-free actuator is modelled as
 /// this fast).
 pub const MIN_TIME_CONSTANT_S: f64 = 1e-4;
@@ -76,6 +78,10 @@ pub struct WheelLateral {
     /// True when the wheel is asked for more than it makes within the limiter's range: the
     /// limiter holds it, and a small change of its command changes none of its forces.
     pub held: bool,
+    /// The slope over a finite slip-angle change of [`STEER_SECANT_RAD`] (the smaller of
+    /// the two one-sided secants at constant slip), N/rad (<= 0, no steeper than the
+    /// tangent): what a steering addition of that size gets from a tire near its limit.
+    pub secant_n_per_rad: f64,
 }
 
 /// Where one tire works: load, slip angle, longitudinal force, speed and friction.
@@ -178,9 +184,15 @@ pub fn wheel_lateral(tire: &Tire, p: &WheelPoint) -> WheelLateral {
     } else {
         (fy_a, 0.0)
     };
+    let c_alpha = c_alpha.min(0.0);
+    let h = STEER_SECANT_RAD;
+    let up = (forces(tire, p, kappa, a + h).1 - fy0) / h;
+    let down = (fy0 - forces(tire, p, kappa, a - h).1) / h;
+    let secant = up.max(down).min(0.0).max(c_alpha);
     WheelLateral {
         fy_n: fy0,
-        dfy_dalpha_n_per_rad: c_alpha.min(0.0),
+        dfy_dalpha_n_per_rad: c_alpha,
+        secant_n_per_rad: secant,
         dfy_dfx: c_x,
         kappa,
         fx_n: fx0,
@@ -224,6 +236,10 @@ pub struct Continuous {
     pub b: SMatrix<f64, NX, NW>,
     /// Steering column, per rad of road-wheel angle.
     pub b_delta: SVector<f64, NX>,
+    /// The steering addition's column, per rad: as `b_delta` with the front tires' secant
+    /// slopes over [`STEER_SECANT_RAD`] (a tire near its limit gives a steering addition
+    /// less than its tangent promises).
+    pub b_steer: SVector<f64, NX>,
     /// Constant term.
     pub c: SVector<f64, NX>,
     /// Each wheel's linearisation.
@@ -238,6 +254,7 @@ pub fn continuous(car: &Car, op: &OperatingPoint) -> Continuous {
     let mut a = SMatrix::<f64, NX, NX>::zeros();
     let mut b = SMatrix::<f64, NX, NW>::zeros();
     let mut b_delta = SVector::<f64, NX>::zeros();
+    let mut b_steer = SVector::<f64, NX>::zeros();
     let mut c = SVector::<f64, NX>::zeros();
     a[(0, 1)] = -1.0;
     let mut wheels = [WheelLateral::default(); 4];
@@ -282,6 +299,8 @@ pub fn continuous(car: &Car, op: &OperatingPoint) -> Continuous {
         if i < 2 {
             b_delta[0] -= lat * ca / (m * v);
             b_delta[1] -= arm_fy * ca / iz;
+            b_steer[0] -= lat * w.secant_n_per_rad / (m * v);
+            b_steer[1] -= arm_fy * w.secant_n_per_rad / iz;
         }
         let tau = op.time_constant_s[i].max(MIN_TIME_CONSTANT_S);
         a[(2 + i, 2 + i)] = -1.0 / tau;
@@ -292,6 +311,7 @@ pub fn continuous(car: &Car, op: &OperatingPoint) -> Continuous {
         a,
         b,
         b_delta,
+        b_steer,
         c,
         wheels,
     }
@@ -307,12 +327,14 @@ pub struct Discrete {
     pub bd: SMatrix<f64, NX, NW>,
     /// Steering column (per rad of road-wheel angle change).
     pub bd_delta: SVector<f64, NX>,
+    /// The steering addition's column (per rad).
+    pub bd_steer: SVector<f64, NX>,
     /// Constant term.
     pub cd: SVector<f64, NX>,
 }
 
-/// Augmented size: states, inputs, steering, constant.
-const NA: usize = NX + NW + 2;
+/// Augmented size: states, inputs, steering, steering addition, constant.
+const NA: usize = NX + NW + 3;
 
 /// The zero-order-hold discretisation of `m` over `dt_s` (s).
 pub fn discretise(m: &Continuous, dt_s: f64) -> Discrete {
@@ -321,12 +343,15 @@ pub fn discretise(m: &Continuous, dt_s: f64) -> Discrete {
     big.fixed_view_mut::<NX, NW>(0, NX).copy_from(&m.b);
     big.fixed_view_mut::<NX, 1>(0, NX + NW)
         .copy_from(&m.b_delta);
-    big.fixed_view_mut::<NX, 1>(0, NX + NW + 1).copy_from(&m.c);
+    big.fixed_view_mut::<NX, 1>(0, NX + NW + 1)
+        .copy_from(&m.b_steer);
+    big.fixed_view_mut::<NX, 1>(0, NX + NW + 2).copy_from(&m.c);
     let ex = (big * dt_s).exp();
     Discrete {
         ad: ex.fixed_view::<NX, NX>(0, 0).into_owned(),
         bd: ex.fixed_view::<NX, NW>(0, NX).into_owned(),
         bd_delta: ex.fixed_view::<NX, 1>(0, NX + NW).into_owned(),
-        cd: ex.fixed_view::<NX, 1>(0, NX + NW + 1).into_owned(),
+        bd_steer: ex.fixed_view::<NX, 1>(0, NX + NW + 1).into_owned(),
+        cd: ex.fixed_view::<NX, 1>(0, NX + NW + 2).into_owned(),
     }
 }
