@@ -33,8 +33,11 @@
 //!
 //! (`u_k` the input of the block of step k, `v_{-1}` the yaw-control part of the last
 //! command, without the understeer braking; `r_ref`, `beta_ref` the shared reference over
-//! the horizon, [`crate::core::Core::reference_trajectory`], the yaw-rate target moved
-//! toward the measured yaw rate by the deadband) subject to the dynamics (equalities), hard
+//! the horizon, [`crate::core::Core::reference_trajectory`], the yaw-rate target less
+//! `heading_gain` times the heading error against the reference (the integral of `r -
+//! r_ref` beyond the deadband, forgotten over [`HEADING_MEMORY_S`]: the car's heading is held, not only its yaw
+//! rate, which is what keeps a car braked on split friction pointed down its lane) and
+//! moved toward the measured yaw rate by the deadband) subject to the dynamics (equalities), hard
 //! limits on each input (the actuator and `mu Fz` friction limits of
 //! [`crate::allocation::Allocator::force_bounds`]; the understeer braking comes on top, the
 //! allocation keeping the sum within the limits, so the yaw control cannot undo it) and
@@ -84,7 +87,7 @@ use model::{OperatingPoint, NX};
 use qp::{build_a, build_p, Layout, Slots, Weights, STEER};
 
 /// The MPC's own parameters (after [`crate::core::COMMON_PARAMS`]).
-pub const PARAMS: [ParamSpec; 18] = [
+pub const PARAMS: [ParamSpec; 19] = [
     ParamSpec::integer("horizon", 20, 2, 200, "prediction horizon, control steps"),
     ParamSpec::integer("input_blocks", 4, 1, 200, "free input moves over the horizon (move blocking: the first free step alone, the rest in equal blocks)"),
     ParamSpec::integer("delay_steps", 1, 0, MAX_DELAY as i64, "control steps from the measurement to the command taking effect (production sensors: 10 ms, one step at 100 Hz; ideal sensors: 0)"),
@@ -103,7 +106,11 @@ pub const PARAMS: [ParamSpec; 18] = [
     ParamSpec::number("steer_rate_degps", "deg/s", 40.0, 1.0, 1000.0, "largest rate of the steering addition, at the road wheels"),
     ParamSpec::number("r_steer", "1/rad^2", 5000.0, 0.0, 1e9, "weight on the steering addition per step"),
     ParamSpec::number("r_steer_rate", "1/rad^2", 1000.0, 0.0, 1e9, "weight on the steering addition's change per step"),
+    ParamSpec::number("heading_gain", "1/s", 1.0, 0.0, 20.0, "the yaw-rate target less this times the heading error against the reference (its integral, forgotten over 3 s), so the car's heading is held, not only its yaw rate (0: off)"),
 ];
+
+/// Time over which the heading error of the heading hold is forgotten, s.
+pub const HEADING_MEMORY_S: f64 = 3.0;
 
 /// Largest `delay_steps`.
 pub const MAX_DELAY: usize = 4;
@@ -156,6 +163,9 @@ pub struct Mpc {
     steer_limits: (f64, f64),
     r_steer_rate: f64,
     peak_steer_rad: f64,
+    heading_gain: f64,
+    /// Heading error against the yaw-rate reference, rad (heading hold).
+    heading_err_rad: f64,
     /// Per wheel `exp(-dt / tau)` of its actuator's lag over one control period.
     lag_decay: [f64; NU],
     /// Per wheel the actuator's time constant, s.
@@ -272,6 +282,8 @@ impl Mpc {
             ),
             r_steer_rate: w.r_steer_rate,
             peak_steer_rad: 0.0,
+            heading_gain: p.number("heading_gain"),
+            heading_err_rad: 0.0,
             lag_decay,
             time_constant_s,
             actuation: Actuation::default(),
@@ -472,7 +484,7 @@ impl Mpc {
         for (k, (beta_ref, r_ref)) in (1..=n).zip(trajectory.iter().copied()) {
             // The deadband: the target is the reference moved toward the measured yaw rate
             // by the deadband (as the PID and LQR see their errors).
-            let gap = r_ref - s.yaw_rate_radps;
+            let gap = r_ref - self.heading_gain * self.heading_err_rad - s.yaw_rate_radps;
             let target = s.yaw_rate_radps + gap.signum() * (gap.abs() - r.deadband_radps).max(0.0);
             self.q[l.col_x(k, 0)] = -2.0 * self.q_sideslip * beta_ref;
             self.q[l.col_x(k, 1)] = -2.0 * self.q_yaw_rate * target;
@@ -576,6 +588,7 @@ impl Controller for Mpc {
         }
         self.actuation = Actuation::default();
         self.peak_steer_rad = 0.0;
+        self.heading_err_rad = 0.0;
         self.last_delta = None;
         self.last_solved = None;
         self.last_model = None;
@@ -610,7 +623,18 @@ impl Controller for Mpc {
         // The fallback PID runs every step, so its state is current when it is needed.
         let pid_mz = self.fallback_pid.as_mut().map(|pid| pid.moment(s, &e, &r));
         // Inside the deadband there is nothing to solve for.
-        let quiet = (r.yaw_rate_radps - s.yaw_rate_radps).abs() <= r.deadband_radps
+        // Heading hold: the heading error against the reference, forgotten over
+        // HEADING_MEMORY_S, moves the yaw-rate target.
+        if self.heading_gain > 0.0 {
+            let dt = self.core.dt_s;
+            // Only the error beyond the deadband counts (the reference model's own error in
+            // steady cornering stays within it and must not wind up here).
+            let gap = s.yaw_rate_radps - r.yaw_rate_radps;
+            let beyond = gap.signum() * (gap.abs() - r.deadband_radps).max(0.0);
+            self.heading_err_rad += dt * beyond - dt * self.heading_err_rad / HEADING_MEMORY_S;
+        }
+        let target = r.yaw_rate_radps - self.heading_gain * self.heading_err_rad;
+        let quiet = (target - s.yaw_rate_radps).abs() <= r.deadband_radps
             && (e.sideslip_rad - beta_ref).abs() <= 0.5 * bound;
         if quiet {
             self.tally.idle += 1;
