@@ -21,9 +21,10 @@ pub const TRADE_OFFS: [(&str, &str, &str); 2] = [
     (
         "split_mu_braking",
         "lateral deviation at stop",
-        "the passive car spins and stops sideways within about 1.5 m of its line; kept from \
+        "the passive car spins and stops sideways within about 1.6 m of its line; kept from \
          spinning by the controller but with nobody steering, the controlled car keeps some \
-         of its heading change (10-17 deg) and drifts off the 7 m wide area as it stops",
+         of its heading change (5-18 deg) and drifts 4-7 m sideways before it stops or leaves \
+         the 7 m wide area",
     ),
     (
         "sine_with_dwell",
