@@ -263,7 +263,7 @@ pub fn write_table(s: &Summary, out: &mut dyn Write) -> io::Result<()> {
     let sensors = match (s.controller.sensors.as_str(), s.controller.sensor_seed) {
         ("ideal", _) => "ideal (true signals; the controller is given the true sideslip)".into(),
         (name, Some(seed)) => {
-            format!("{name} (noise, bias, quantisation; seed {seed}; sideslip estimated)")
+            format!("{name} (noise, offsets, drift, delay, estimated speed; seed {seed}; sideslip estimated)")
         }
         (name, None) => name.to_string(),
     };

@@ -83,8 +83,9 @@ pub struct Cli {
     #[arg(long, value_name = "FILE.toml")]
     pub controller_config: Option<std::path::PathBuf>,
 
-    /// What the controller measures: production sensors (noise, bias, quantisation; no
-    /// sideslip) or ideal ones (the true signals and the true sideslip).
+    /// What the controller measures: production sensors (noise, offsets, gyro drift,
+    /// quantisation, 10 ms delay, body-frame accelerations, the speed estimated from the
+    /// wheels; no sideslip) or ideal ones (the true signals and the true sideslip).
     #[arg(long, value_enum, default_value_t = SensorChoice::Production)]
     pub sensors: SensorChoice,
 
@@ -144,7 +145,8 @@ pub struct Cli {
 /// `--sensors`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum SensorChoice {
-    /// Noisy, biased, quantised signals at automotive levels; no sideslip.
+    /// Noisy, offset, drifting, delayed signals at automotive levels, the speed estimated
+    /// from the wheels; no sideslip.
     Production,
     /// The plant's true signals and sideslip.
     Ideal,
