@@ -106,7 +106,7 @@ pub const PARAMS: [ParamSpec; 19] = [
     ParamSpec::number("steer_rate_degps", "deg/s", 40.0, 1.0, 1000.0, "largest rate of the steering addition, at the road wheels"),
     ParamSpec::number("r_steer", "1/rad^2", 5000.0, 0.0, 1e9, "weight on the steering addition per step"),
     ParamSpec::number("r_steer_rate", "1/rad^2", 1000.0, 0.0, 1e9, "weight on the steering addition's change per step"),
-    ParamSpec::number("heading_gain", "1/s", 1.0, 0.0, 20.0, "the yaw-rate target less this times the heading error against the reference (its integral, forgotten over 3 s), so the car's heading is held, not only its yaw rate (0: off)"),
+    ParamSpec::number("heading_gain", "1/s", 2.0, 0.0, 20.0, "the yaw-rate target less this times the heading error against the reference (its integral, forgotten over 3 s), so the car's heading is held, not only its yaw rate (0: off)"),
 ];
 
 /// Time over which the heading error of the heading hold is forgotten, s.
