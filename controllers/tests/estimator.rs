@@ -65,7 +65,7 @@ fn the_estimate_follows_the_true_sideslip() {
 /// taken where the car uses more than 80 % of the road's friction.
 #[test]
 fn estimates_on_dry_wet_and_snow_over_seeds() {
-    use yawlab_sim::{RunSettings, SensorModel};
+    use yawlab_sim::SensorModel;
     let v = vehicle("sedan");
     for mu in [1.0, 0.6, 0.3] {
         let m = maneuver(
@@ -78,12 +78,7 @@ fn estimates_on_dry_wet_and_snow_over_seeds() {
         );
         let (mut worst_rms, mut worst_mu) = (0.0f64, 0.0f64);
         for seed in 0..5 {
-            let mut c = yawlab_controllers::build("pid", &v, &toml::Table::new()).unwrap();
-            let settings = RunSettings {
-                sensors: SensorModel::production(seed),
-                ..RunSettings::default()
-            };
-            let r = yawlab_sim::run(&v, &*m, &mut *c, &settings);
+            let r = common::run_with(&v, &*m, "pid", SensorModel::production(seed));
             let (rms, peak, truth) = errors(&r);
             // The friction estimate where the car uses most of the road's friction.
             let est = r.trace.channel("controller_mu_estimate");

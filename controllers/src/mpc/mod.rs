@@ -174,7 +174,6 @@ pub struct Mpc {
     last_delta: Option<(f64, f64)>,
     reference: Vec<(f64, f64)>,
     last_solved: Option<SolvedStep>,
-    last_model: Option<model::Continuous>,
     tally: SolveTally,
 }
 
@@ -290,7 +289,6 @@ impl Mpc {
             last_delta: None,
             reference: Vec::with_capacity(n),
             last_solved: None,
-            last_model: None,
             tally: SolveTally {
                 iterations: Vec::with_capacity(steps),
                 times_s: Vec::with_capacity(steps),
@@ -303,11 +301,6 @@ impl Mpc {
     /// not solved by it).
     pub fn last_solved(&self) -> Option<SolvedStep> {
         self.last_solved
-    }
-
-    /// The prediction model of the last QP (`None` before the first).
-    pub fn last_model(&self) -> Option<&model::Continuous> {
-        self.last_model.as_ref()
     }
 
     /// The horizon, steps.
@@ -353,9 +346,7 @@ impl Mpc {
         let delay = self.layout.delay;
         let dt = self.core.dt_s;
         let op = self.operating_point(s, driver, e, known_kn);
-        let continuous = model::continuous(&self.core.car, &op);
-        let m = model::discretise(&continuous, dt);
-        self.last_model = Some(continuous);
+        let m = model::discretise(&model::continuous(&self.core.car, &op), dt);
         let delta0 = e.road_wheel_angle_rad;
         let rate = match (self.extrapolate, self.last_delta) {
             (true, Some((t, d))) if s.time_s > t => (delta0 - d) / (s.time_s - t),
@@ -591,7 +582,6 @@ impl Controller for Mpc {
         self.heading_err_rad = 0.0;
         self.last_delta = None;
         self.last_solved = None;
-        self.last_model = None;
         // A fresh tally that keeps the buffers' capacity.
         let mut iterations = std::mem::take(&mut self.tally.iterations);
         let mut times_s = std::mem::take(&mut self.tally.times_s);
