@@ -2,7 +2,9 @@
 //! side with braking alone, the steering addition at the road wheels stays within its
 //! limits (3 deg, 40 deg/s) in the plant's own trace, every QP is solved, and it steers
 //! against the brake's yaw moment (to the right, the low-friction side, when the car yaws
-//! to the left); the heading, yaw-rate peak and stopping distance of both are printed.
+//! to the left); it lowers the peak yaw rate within 5 % of braking alone's stopping
+//! distance, and braking alone (with the heading hold) stops with at most 5 deg of heading
+//! change.
 
 mod common;
 
@@ -38,6 +40,25 @@ fn the_steering_addition_keeps_its_limits_and_steers_against_the_yaw() {
                 "{car} {label}"
             );
         }
+        // What the README's table claims: with the heading hold the MPC stops every car with
+        // at most 5 deg of heading change (measured 3.2-4.2); the steering lowers the peak yaw
+        // rate (measured by 10-12 %) within 5 % of braking alone's stopping distance
+        // (measured -2.8 to +2.8 %).
+        let heading = |r: &yawlab_sim::RunResult| metric(&r.report, "heading change at stop");
+        let peak = |r: &yawlab_sim::RunResult| metric(&r.report, "yaw-rate peak").abs();
+        let stop = |r: &yawlab_sim::RunResult| metric(&r.report, "stopping distance");
+        assert!(
+            heading(&braking).abs() < 5.0,
+            "{car}: {}",
+            heading(&braking)
+        );
+        assert!(peak(&steering) < peak(&braking), "{car}");
+        assert!(
+            (stop(&steering) / stop(&braking) - 1.0).abs() < 0.05,
+            "{car}: {} vs {}",
+            stop(&steering),
+            stop(&braking)
+        );
         // Braking alone never steers.
         let none = braking.trace.channel("steer_addition_rad");
         assert!(none.iter().all(|d| *d == 0.0), "{car}");
