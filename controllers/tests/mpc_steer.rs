@@ -2,8 +2,9 @@
 //! side with braking alone, the steering addition at the road wheels stays within its
 //! limits (3 deg, 40 deg/s) in the plant's own trace, every QP is solved, and it steers
 //! against the brake's yaw moment (to the right, the low-friction side, when the car yaws
-//! to the left); it lowers the peak yaw rate within 5 % of braking alone's stopping
-//! distance, and braking alone (with the heading hold) stops with at most 5 deg of heading
+//! to the left); it holds the heading better than braking alone (at the stop and 2 s after
+//! the brakes come on) and lowers the peak yaw rate, within 5 % of braking alone's stopping
+//! distance; braking alone (with the heading hold) stops with at most 5 deg of heading
 //! change.
 
 mod common;
@@ -41,16 +42,31 @@ fn the_steering_addition_keeps_its_limits_and_steers_against_the_yaw() {
             );
         }
         // What the README's table claims: with the heading hold the MPC stops every car with
-        // at most 5 deg of heading change (measured 3.2-4.2); the steering lowers the peak yaw
-        // rate (measured by 10-12 %) within 5 % of braking alone's stopping distance
-        // (measured -2.8 to +2.8 %).
+        // at most 5 deg of heading change (measured 3.2-4.2); the steering holds the heading
+        // better (measured at the stop 1.6-2.2 deg against 3.2-4.2, 2 s after the brakes
+        // come on 3.2-3.8 against 4.4-4.6) and lowers the peak yaw rate (measured by 12-16 %)
+        // within 5 % of braking alone's stopping distance (measured +0.7 to +3.5 %).
         let heading = |r: &yawlab_sim::RunResult| metric(&r.report, "heading change at stop");
+        let heading_2s =
+            |r: &yawlab_sim::RunResult| metric(&r.report, "heading change 2 s after brake start");
         let peak = |r: &yawlab_sim::RunResult| metric(&r.report, "yaw-rate peak").abs();
         let stop = |r: &yawlab_sim::RunResult| metric(&r.report, "stopping distance");
         assert!(
             heading(&braking).abs() < 5.0,
             "{car}: {}",
             heading(&braking)
+        );
+        assert!(
+            heading(&steering).abs() < 0.8 * heading(&braking).abs(),
+            "{car}: {} vs {}",
+            heading(&steering),
+            heading(&braking)
+        );
+        assert!(
+            heading_2s(&steering).abs() < 0.9 * heading_2s(&braking).abs(),
+            "{car}: {} vs {}",
+            heading_2s(&steering),
+            heading_2s(&braking)
         );
         assert!(peak(&steering) < peak(&braking), "{car}");
         assert!(

@@ -35,8 +35,11 @@
 //! command, without the understeer braking; `r_ref`, `beta_ref` the shared reference over
 //! the horizon, [`crate::core::Core::reference_trajectory`], the yaw-rate target less
 //! `heading_gain` times the heading error against the reference (the integral of `r -
-//! r_ref` beyond the deadband, forgotten over [`HEADING_MEMORY_S`]: the car's heading is held, not only its yaw
-//! rate, which is what keeps a car braked on split friction pointed down its lane) and
+//! r_ref` beyond the deadband, forgotten over [`HEADING_MEMORY_S`]: the car's heading is
+//! held, not only its yaw rate, which is what keeps a car braked on split friction pointed
+//! down its lane; with `steer`, once an intervention begins, the integral of the whole
+//! error until the heading is back within [`HEADING_SETTLED_RAD`], since steering costs no
+//! deceleration) and
 //! moved toward the measured yaw rate by the deadband) subject to the dynamics (equalities), hard
 //! limits on each input (the actuator and `mu Fz` friction limits of
 //! [`crate::allocation::Allocator::force_bounds`]; the understeer braking comes on top, the
@@ -106,11 +109,14 @@ pub const PARAMS: [ParamSpec; 19] = [
     ParamSpec::number("steer_rate_degps", "deg/s", 40.0, 1.0, 1000.0, "largest rate of the steering addition, at the road wheels"),
     ParamSpec::number("r_steer", "1/rad^2", 5000.0, 0.0, 1e9, "weight on the steering addition per step"),
     ParamSpec::number("r_steer_rate", "1/rad^2", 1000.0, 0.0, 1e9, "weight on the steering addition's change per step"),
-    ParamSpec::number("heading_gain", "1/s", 2.0, 0.0, 20.0, "the yaw-rate target less this times the heading error against the reference (its integral, forgotten over 3 s), so the car's heading is held, not only its yaw rate (0: off)"),
+    ParamSpec::number("heading_gain", "1/s", 2.0, 0.0, 20.0, "the yaw-rate target less this times the heading error against the reference (its integral, forgotten over 3 s), so the car's heading is held, not only its yaw rate (0: off; with steer, the whole yaw-rate error from the start of an intervention until the heading is back within 0.5 deg)"),
 ];
 
 /// Time over which the heading error of the heading hold is forgotten, s.
 pub const HEADING_MEMORY_S: f64 = 3.0;
+
+/// Heading error below which an intervention with steering ends, rad (0.5 deg).
+pub const HEADING_SETTLED_RAD: f64 = 0.5 * std::f64::consts::PI / 180.0;
 
 /// Largest `delay_steps`.
 pub const MAX_DELAY: usize = 4;
@@ -166,6 +172,9 @@ pub struct Mpc {
     heading_gain: f64,
     /// Heading error against the yaw-rate reference, rad (heading hold).
     heading_err_rad: f64,
+    /// An intervention with steering is under way: the heading hold counts the whole
+    /// yaw-rate error until the heading has settled.
+    heading_held: bool,
     /// Per wheel `exp(-dt / tau)` of its actuator's lag over one control period.
     lag_decay: [f64; NU],
     /// Per wheel the actuator's time constant, s.
@@ -283,6 +292,7 @@ impl Mpc {
             peak_steer_rad: 0.0,
             heading_gain: p.number("heading_gain"),
             heading_err_rad: 0.0,
+            heading_held: false,
             lag_decay,
             time_constant_s,
             actuation: Actuation::default(),
@@ -580,6 +590,7 @@ impl Controller for Mpc {
         self.actuation = Actuation::default();
         self.peak_steer_rad = 0.0;
         self.heading_err_rad = 0.0;
+        self.heading_held = false;
         self.last_delta = None;
         self.last_solved = None;
         // A fresh tally that keeps the buffers' capacity.
@@ -612,20 +623,37 @@ impl Controller for Mpc {
         let known_kn = self.core.understeer_forces_n(decel, &e).map(|f| f / 1000.0);
         // The fallback PID runs every step, so its state is current when it is needed.
         let pid_mz = self.fallback_pid.as_mut().map(|pid| pid.moment(s, &e, &r));
-        // Inside the deadband there is nothing to solve for.
         // Heading hold: the heading error against the reference, forgotten over
         // HEADING_MEMORY_S, moves the yaw-rate target.
+        let gap = s.yaw_rate_radps - r.yaw_rate_radps;
+        if self.layout.steers() && gap.abs() > r.deadband_radps {
+            // An intervention begins: from here the steering holds the heading.
+            self.heading_held = true;
+        }
         if self.heading_gain > 0.0 {
             let dt = self.core.dt_s;
-            // Only the error beyond the deadband counts (the reference model's own error in
-            // steady cornering stays within it and must not wind up here).
-            let gap = s.yaw_rate_radps - r.yaw_rate_radps;
-            let beyond = gap.signum() * (gap.abs() - r.deadband_radps).max(0.0);
-            self.heading_err_rad += dt * beyond - dt * self.heading_err_rad / HEADING_MEMORY_S;
+            // Braking counts only the error beyond the deadband (the reference model's own
+            // error in steady cornering stays within it and must not wind up here). Steering
+            // costs no deceleration: during an intervention it counts the whole error, so it
+            // can also turn back the heading the transient left within the deadband.
+            let counted = if self.heading_held {
+                gap
+            } else {
+                gap.signum() * (gap.abs() - r.deadband_radps).max(0.0)
+            };
+            self.heading_err_rad += dt * counted - dt * self.heading_err_rad / HEADING_MEMORY_S;
         }
         let target = r.yaw_rate_radps - self.heading_gain * self.heading_err_rad;
+        // Inside the deadband (and, while the steering holds the heading, with the heading
+        // within HEADING_SETTLED_RAD) there is nothing to solve for.
+        let settled = !self.heading_held || self.heading_err_rad.abs() <= HEADING_SETTLED_RAD;
         let quiet = (target - s.yaw_rate_radps).abs() <= r.deadband_radps
-            && (e.sideslip_rad - beta_ref).abs() <= 0.5 * bound;
+            && (e.sideslip_rad - beta_ref).abs() <= 0.5 * bound
+            && settled;
+        if quiet {
+            // The intervention is over.
+            self.heading_held = false;
+        }
         if quiet {
             self.tally.idle += 1;
             let mut a = self.core.finish(0.0, [0.0; NU], s, driver, &e, &r);
