@@ -26,7 +26,13 @@ fn controllers_hold_the_car_straighter_than_the_passive_car() {
             let r = run(&v, &*m, c);
             let heading = metric(&r.report, "heading change at stop");
             let peak = metric(&r.report, "yaw-rate peak");
-            let distance = metric(&r.report, "stopping distance");
+            // A run that left the area reports the distance braked until then.
+            let distance = r
+                .report
+                .metrics
+                .iter()
+                .find(|m| m.name == "stopping distance" || m.name == "distance braked, not stopped")
+                .map_or(f64::NAN, |m| m.value);
             eprintln!(
                 "{car} {c}: {:?}, heading {heading:.1} deg, yaw-rate peak {peak:.1} deg/s, \
                  stopping distance {distance:.1} m",

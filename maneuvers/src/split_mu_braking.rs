@@ -57,7 +57,9 @@
 //!   sooner);
 //! - lateral deviation of the CG at stop from the straight line it started on, m;
 //! - stopping distance: the CG's path length from the brake start to the stop, m;
-//! - time to stop from the brake start, s;
+//! - time to stop from the brake start, s (a run that does not stop reports both as
+//!   "distance braked, not stopped" and "time braked, not stopped", up to its end, and its
+//!   mean deceleration as "mean deceleration, not stopped");
 //! - mean deceleration: the speed lost from the brake start to the stop over the time to
 //!   stop, m/s^2; and the mean fully developed deceleration of ECE R13 / UN R13-H,
 //!   `(v_b^2 - v_e^2) / (2 (s_e - s_b))` between `v_b = 0.8 v_0` and `v_e = 0.1 v_0`,
@@ -455,26 +457,35 @@ impl Maneuver for SplitMuBraking {
                 ),
                 lateral.abs() <= self.lateral_limit_m,
             ),
-            Metric::info("stopping distance", r.stopping_distance_m, "m"),
-            Metric::info("time to stop", r.time_to_stop_s, "s"),
-            Metric::info("mean deceleration", r.mean_deceleration_mps2, "m/s^2"),
+        ];
+        // A run that left the area or ran out of time did not stop: its distance and time
+        // are those braked until it ended, named so.
+        let completed = r.stopped && ending == Ending::Finished;
+        let (distance, time, decel) = if completed {
+            ("stopping distance", "time to stop", "mean deceleration")
+        } else {
+            (
+                "distance braked, not stopped",
+                "time braked, not stopped",
+                "mean deceleration, not stopped",
+            )
+        };
+        metrics.extend([
+            Metric::info(distance, r.stopping_distance_m, "m"),
+            Metric::info(time, r.time_to_stop_s, "s"),
+            Metric::info(decel, r.mean_deceleration_mps2, "m/s^2"),
             Metric::info(
                 "mean fully developed deceleration (0.8-0.1 v0)",
                 r.mfdd_mps2,
                 "m/s^2",
             ),
-            Metric::info(
-                "sideslip peak",
-                r.sideslip_peak_rad.to_degrees(),
-                "deg",
-            ),
+            Metric::info("sideslip peak", r.sideslip_peak_rad.to_degrees(), "deg"),
             Metric::info(
                 "wheels locked",
                 r.locked.iter().filter(|l| **l).count() as f64,
                 "",
             ),
-        ];
-        let completed = r.stopped && ending == Ending::Finished;
+        ]);
         if !completed {
             metrics.push(Metric::incomplete(&format!(
                 "the car stops (speed < {} m/s) within {} s without spinning or leaving the course",
