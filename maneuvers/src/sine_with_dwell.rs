@@ -446,6 +446,13 @@ impl SwdCriteria {
     fn metrics(&self, prefix: &str) -> Vec<Metric> {
         let name = |s: &str| format!("{prefix}{s}");
         let mut m = vec![
+            // What the ratios divide by: a car that never answers the reversal (a peak near
+            // 0) has ratios that compare nothing.
+            Metric::info(
+                &name("first yaw-rate peak after reversal"),
+                self.first_peak_radps.to_degrees(),
+                "deg/s",
+            ),
             Metric::check(
                 &name("yaw-rate ratio 1.00 s after COS"),
                 100.0 * self.ratio_1_00,
@@ -978,11 +985,6 @@ impl Maneuver for SineWithDwell {
                 metrics.push(Metric::info("amplitude / A", c.amplitude_rad / a, ""));
                 metrics.push(Metric::info("BOS", c.bos_s, "s"));
                 metrics.push(Metric::info("COS", c.cos_s, "s"));
-                metrics.push(Metric::info(
-                    "first yaw-rate peak after reversal",
-                    c.first_peak_radps.to_degrees(),
-                    "deg/s",
-                ));
                 metrics.extend(c.metrics(""));
                 metrics.push(Metric::info(
                     "world lateral displacement 1.07 s after BOS",

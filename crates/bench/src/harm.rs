@@ -9,8 +9,13 @@
 //! A lost criterion is a trade-off, not harm, when it is one of the [`TRADE_OFFS`] (each with
 //! its physics) and the controller fixes, in the same run, a criterion the passive car
 //! failed, or the passive car's spin.
+//!
+//! A passive pass that measures nothing is not a pass to lose: the [`EMPTY_PASSES`] (a ratio
+//! whose denominator, another metric of the same run, is next to zero) are not judged.
 
 use std::collections::HashMap;
+
+use yawlab_sim::Metric;
 
 use crate::runner::RunRecord;
 use crate::summary::Summary;
@@ -35,6 +40,45 @@ pub const TRADE_OFFS: [(&str, &str, &str); 2] = [
          the displacement falls below 1.83 m",
     ),
 ];
+
+/// Passive passes that measure nothing: (maneuver, a part of the criterion's name, the
+/// name part of the metric of the same run it divides by, the least magnitude of that
+/// metric, in its unit, that makes the criterion a measurement, why).
+///
+/// FMVSS 126 judges the yaw rate after the steer as a share of the first yaw-rate peak
+/// after the steering reversal; a car that never answers the reversal (its front axle
+/// saturated, it keeps sliding the first way) has a peak near zero and ratios that compare
+/// nothing, and meets the criterion by not turning back at all. 2 deg/s is about the yaw
+/// rate a controller's deadband ignores.
+pub const EMPTY_PASSES: [(&str, &str, &str, f64, &str); 1] = [(
+    "sine_with_dwell",
+    "yaw-rate ratio",
+    "first yaw-rate peak after reversal",
+    2.0,
+    "the car did not answer the steering reversal (first yaw-rate peak below 2 deg/s)",
+)];
+
+/// The criteria of a run of `maneuver` that pass without measuring anything
+/// ([`EMPTY_PASSES`]), by name.
+pub fn empty_passes<'a>(maneuver: &str, metrics: &'a [Metric]) -> Vec<&'a str> {
+    let value = |name: &str| metrics.iter().find(|m| m.name == name).map(|m| m.value);
+    metrics
+        .iter()
+        .filter(|m| m.pass == Some(true))
+        .filter(|m| {
+            EMPTY_PASSES.iter().any(|(man, part, by, least, _)| {
+                if *man != maneuver || !m.name.contains(part) {
+                    return false;
+                }
+                // The denominator of the same run: the same prefix (a series' "L 5.0 A
+                // (63.2 deg): ") before the criterion's part.
+                let prefix = &m.name[..m.name.find(part).unwrap_or(0)];
+                value(&format!("{prefix}{by}")).is_some_and(|v| v.abs() < *least)
+            })
+        })
+        .map(|m| m.name.as_str())
+        .collect()
+}
 
 /// What kind of harm.
 #[derive(Clone, Debug, PartialEq)]
@@ -131,7 +175,10 @@ pub fn harms(records: &[RunRecord]) -> Vec<Harm> {
                 kind: HarmKind::Verdict,
             });
         }
-        let (pv, sv) = (verdicts(p), verdicts(s));
+        let (mut pv, sv) = (verdicts(p), verdicts(s));
+        for name in empty_passes(&r.cell.maneuver, &p.metrics) {
+            pv.remove(name);
+        }
         // What the controller fixes: a criterion the passive car failed, or its spin.
         let fixes = pv
             .iter()
@@ -159,4 +206,47 @@ pub fn harms(records: &[RunRecord]) -> Vec<Harm> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_ratio_over_a_peak_near_zero_is_an_empty_pass() {
+        let run = |prefix: &str, peak_degps: f64| {
+            vec![
+                Metric::info(
+                    &format!("{prefix}first yaw-rate peak after reversal"),
+                    peak_degps,
+                    "deg/s",
+                ),
+                Metric::check(
+                    &format!("{prefix}yaw-rate ratio 1.00 s after COS"),
+                    0.02,
+                    "%",
+                    "<= 35 %",
+                    true,
+                ),
+                Metric::check(
+                    &format!("{prefix}lateral displacement 1.07 s after BOS"),
+                    3.2,
+                    "m",
+                    ">= 1.83 m",
+                    true,
+                ),
+            ]
+        };
+        let mut metrics = run("L 17.0 A (214.9 deg): ", 0.5);
+        metrics.extend(run("L 4.0 A (50.6 deg): ", 25.0));
+        assert_eq!(
+            empty_passes("sine_with_dwell", &metrics),
+            vec!["L 17.0 A (214.9 deg): yaw-rate ratio 1.00 s after COS"]
+        );
+        // The single run's names have no prefix; a peak in the other direction counts by
+        // its magnitude; other maneuvers have no empty passes.
+        assert_eq!(empty_passes("sine_with_dwell", &run("", -0.1)).len(), 1);
+        assert!(empty_passes("sine_with_dwell", &run("", -3.0)).is_empty());
+        assert!(empty_passes("lane_change", &run("", 0.1)).is_empty());
+    }
 }

@@ -28,11 +28,26 @@ fn harm_section(md: &mut String, results: &Results) {
     }
     let harms = crate::harm::harms(&results.runs);
     let unexplained = harms.iter().filter(|h| h.unexplained()).count();
+    let empty: usize = results
+        .runs
+        .iter()
+        .filter(|r| r.cell.controller.kind == "none")
+        .filter_map(|r| {
+            r.summary()
+                .map(|s| crate::harm::empty_passes(&r.cell.maneuver, &s.metrics).len())
+        })
+        .sum();
     let _ = writeln!(
         md,
         "## Do no harm\n\nEach controlled run against the passive car's run of the same \
-         cell: {} findings, {unexplained} of them not a documented trade-off.\n",
-        harms.len()
+         cell: {} findings, {unexplained} of them not a documented trade-off. Passive passes \
+         that measure nothing are not judged ({empty} here: {}).\n",
+        harms.len(),
+        crate::harm::EMPTY_PASSES
+            .iter()
+            .map(|e| e.4)
+            .collect::<Vec<_>>()
+            .join("; ")
     );
     if harms.is_empty() {
         return;
