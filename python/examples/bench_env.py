@@ -5,7 +5,10 @@
   the default 100 Hz, the trace recorded once per control step, as the environments record
   it);
 - the single env through Python and Gymnasium (`gymnasium.make`, one step per call);
-- the vector env (`gymnasium.make_vec`) at N = 1, 16, 64, 256.
+- the vector env (`gymnasium.make_vec`) at N = 1, 16, 64, 256;
+- the baseline, measured in the same rounds: Gymnasium's pure-Python `CartPole-v1`, one
+  step per call (this machine's speed swings by up to 4x between days, so the figures are
+  also given as multiples of it).
 
 Run: `python python/examples/bench_env.py` (after `pip install ./python`).
 """
@@ -79,8 +82,21 @@ def vector_env(n: int) -> float:
     return rate(lambda: env.step(a), n)
 
 
+def cartpole() -> float:
+    env = gym.make("CartPole-v1")
+    env.reset(seed=0)
+
+    def step():
+        *_, terminated, truncated, _ = env.step(0)
+        if terminated or truncated:
+            env.reset()
+
+    return rate(step, 1)
+
+
 def main() -> None:
     measures = [
+        ("CartPole-v1 (baseline)", cartpole),
         ("Rust loop, N = 64", lambda: rust_loop(64)),
         ("Rust loop, N = 256", lambda: rust_loop(256)),
         ("single env through Gymnasium", single_env),
@@ -94,10 +110,12 @@ def main() -> None:
             row.append(m())
         rounds.append(row)
     medians = [float(np.median([r[i] for r in rounds])) for i in range(len(measures))]
-    print(f"{'what':<34} {'env-steps/s':>12}  (median of 3)  cores busy (last round)")
+    base = medians[0]
+    print(f"{'what':<34} {'env-steps/s':>12}  {'x CartPole':>10}  cores busy (last round)")
     for (what, _), r in zip(measures, medians):
-        print(f"{what:<34} {r:>12.0f}  {CORES[what]:>14.2f}")
-    rust64, vec64 = medians[0], medians[5]
+        print(f"{what:<34} {r:>12.0f}  {r / base:>10.2f}  {CORES[what]:>10.2f}")
+    print("(medians of 3 interleaved rounds)")
+    rust64, vec64 = medians[1], medians[6]
     print(f"Python overhead of the vector env at N = 64: {100 * (rust64 / vec64 - 1):.0f} %")
 
 
