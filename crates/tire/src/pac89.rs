@@ -590,6 +590,14 @@ impl Pac89 {
         self
     }
 
+    /// The same tire with its cornering stiffness `BCD` of Fy scaled by `factor` (> 0,
+    /// dimensionless): A3, the stiffness's peak coefficient, multiplied; the peak force and
+    /// the shape are kept, as the later Magic Formulas' LKY does. For a tire that wore or
+    /// warmed, or a model that does not know the tire exactly.
+    pub fn scale_cornering_stiffness(&mut self, factor: f64) {
+        self.k.a[3] *= factor;
+    }
+
     /// Evaluation on the measured side (no mirroring).
     fn evaluate_measured(&self, input: &TireInput, mode: SlipMode) -> TireForces {
         let i = Inputs {

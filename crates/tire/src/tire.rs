@@ -37,6 +37,17 @@ pub enum TireFormat {
 }
 
 impl Tire {
+    /// The same tire with its cornering stiffness scaled by `factor` (> 0, dimensionless;
+    /// 1.15 = 15 % stiffer): LKY of a Magic Formula, A3 of PAC89 (see
+    /// [`Pac89::scale_cornering_stiffness`], [`MagicFormula::scale_cornering_stiffness`]).
+    pub fn with_cornering_stiffness_scaled(mut self, factor: f64) -> Self {
+        match &mut self {
+            Self::Pac89(t) => t.scale_cornering_stiffness(factor),
+            Self::MagicFormula(t) => t.scale_cornering_stiffness(factor),
+        }
+        self
+    }
+
     /// Read a `.tir` file and build the model it describes.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, TireError> {
         Self::from_tir(&TirFile::read(path)?)

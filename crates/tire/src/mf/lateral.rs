@@ -300,4 +300,9 @@ impl Lateral {
     pub(crate) fn lmuy_lky(&self) -> (f64, f64) {
         (self.k.lmuy, self.k.lky)
     }
+
+    /// LKY multiplied by `factor`.
+    pub(crate) fn scale_lky(&mut self, factor: f64) {
+        self.k.lky *= factor;
+    }
 }

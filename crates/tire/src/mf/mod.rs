@@ -310,6 +310,14 @@ impl MagicFormula {
         self.use_mode.relaxation
     }
 
+    /// The same tire with its cornering stiffness scaled by `factor` (> 0, dimensionless):
+    /// the scaling factor LKY multiplied, as a user scales a property file for wear,
+    /// temperature or a model that does not know the tire exactly (the aligning moment's
+    /// stiffness, which LKY also scales, follows).
+    pub fn scale_cornering_stiffness(&mut self, factor: f64) {
+        self.lateral.scale_lky(factor);
+    }
+
     /// The version the model was built as.
     pub fn version(&self) -> MfVersion {
         self.version
