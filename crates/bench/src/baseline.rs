@@ -167,7 +167,7 @@ pub fn compare(baseline: &Results, now: &Results) -> (Vec<Change>, Vec<String>) 
 /// Which way a criterion wants its metric: +1 higher (`>=`, `>`), -1 lower (`<=`, `<`, or a
 /// count that must be `0`), and whether it judges the magnitude (`|value| <= ...`); `None`
 /// when it says neither.
-fn wanted_direction(criterion: &str) -> Option<(f64, bool)> {
+pub(crate) fn wanted_direction(criterion: &str) -> Option<(f64, bool)> {
     let c = criterion.trim_start();
     let (c, magnitude) = match c.strip_prefix("|value|") {
         Some(rest) => (rest.trim_start(), true),

@@ -14,12 +14,24 @@
 //! vehicles = ["seed_car", "sedan"]       # presets or vehicle files
 //! roads = ["dry", "wet", "snow", "split_mu"]
 //! speeds = ["nominal", "near_limit"]
+//! samples = 20                           # Monte Carlo: 20 runs per cell (default: one
+//!                                        # nominal run)
+//! seed = 0                               # the draws' seed
+//! [variation]                            # the draws' ranges, [min, max] (see
+//! controller_mu = [-0.2, 0.2]            # yawlab_bench::variation::Variation)
 //! ```
+//!
+//! Without `samples` each cell is one nominal run: production sensors with seed 0, the
+//! controller built for the plant's car and told its configured friction. With `samples =
+//! N` each cell runs N times, sample `i` with its [`Draw`] (its own sensor seed, model
+//! mismatch and plant variation; [`crate::variation`]), its id the cell's with `/s<i>`.
 
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use yawlab_maneuvers::ManeuverOptions;
+
+use crate::variation::{Draw, Variation};
 
 /// A road condition of the grid.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -155,7 +167,19 @@ pub struct Grid {
     pub roads: Vec<RoadCondition>,
     /// The speed conditions.
     pub speeds: Vec<SpeedCondition>,
+    /// Monte Carlo samples per cell (`None`: one nominal run per cell).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples: Option<u32>,
+    /// Seed of the samples' draws.
+    #[serde(default)]
+    pub seed: u64,
+    /// Ranges of the samples' draws.
+    #[serde(default)]
+    pub variation: Variation,
 }
+
+/// Largest `samples` of a grid.
+pub const MAX_SAMPLES: u32 = 100_000;
 
 /// One run of a grid.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -170,19 +194,36 @@ pub struct Cell {
     pub road: RoadCondition,
     /// The speed.
     pub speed: SpeedCondition,
+    /// The Monte Carlo sample's draw (`None`: the nominal run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub draw: Option<Draw>,
 }
 
 impl Cell {
     /// Its identifier: `controller/maneuver/vehicle/road/speed` (a vehicle file by its stem),
     /// also its folder in the report.
     pub fn id(&self) -> String {
+        match &self.draw {
+            Some(d) => format!("{}/s{}", self.group_id(), d.sample),
+            None => self.group_id(),
+        }
+    }
+
+    /// The id of the cell its samples share: `controller/maneuver/vehicle/road/speed`
+    /// (a vehicle file by its stem); the id itself for a nominal run.
+    pub fn group_id(&self) -> String {
+        format!("{}/{}", self.controller.label, self.condition_key())
+    }
+
+    /// What its draws are a function of (with the grid's seed and the sample's index):
+    /// `maneuver/vehicle/road/speed`, the same for every controller.
+    pub fn condition_key(&self) -> String {
         let vehicle = Path::new(&self.vehicle)
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| self.vehicle.clone());
         format!(
-            "{}/{}/{}/{}/{}",
-            self.controller.label,
+            "{}/{}/{}/{}",
             self.maneuver,
             vehicle,
             self.road.name(),
@@ -245,6 +286,9 @@ struct GridFile {
     vehicles: Option<Vec<String>>,
     roads: Option<Vec<String>>,
     speeds: Option<Vec<String>>,
+    samples: Option<i64>,
+    seed: Option<u64>,
+    variation: Option<Variation>,
 }
 
 impl Grid {
@@ -266,6 +310,9 @@ impl Grid {
                 .collect(),
             roads: vec![RoadCondition::Dry, RoadCondition::Wet, RoadCondition::Snow],
             speeds: vec![SpeedCondition::Nominal],
+            samples: None,
+            seed: 0,
+            variation: Variation::default(),
         }
     }
 
@@ -281,6 +328,9 @@ impl Grid {
             vehicles: vec!["seed_car".into()],
             roads: vec![RoadCondition::Dry, RoadCondition::Wet],
             speeds: vec![SpeedCondition::Nominal],
+            samples: None,
+            seed: 0,
+            variation: Variation::default(),
         }
     }
 
@@ -322,6 +372,22 @@ impl Grid {
         if let Some(s) = file.speeds {
             grid.speeds = parse_speeds(&s)?;
         }
+        if let Some(n) = file.samples {
+            grid.samples = Some(parse_samples(n).map_err(|message| GridError::Parse {
+                path: path.to_path_buf(),
+                message,
+            })?);
+        }
+        if let Some(seed) = file.seed {
+            grid.seed = seed;
+        }
+        if let Some(v) = file.variation {
+            v.check().map_err(|message| GridError::Parse {
+                path: path.to_path_buf(),
+                message,
+            })?;
+            grid.variation = v;
+        }
         grid.check()?;
         Ok(grid)
     }
@@ -345,6 +411,10 @@ impl Grid {
         if let Some((what, _)) = lists.iter().find(|(_, empty)| *empty) {
             return Err(GridError::Invalid(format!("the grid has no {what}")));
         }
+        if let Some(n) = self.samples {
+            parse_samples(i64::from(n)).map_err(GridError::Invalid)?;
+        }
+        self.variation.check().map_err(GridError::Invalid)?;
         for c in &self.controllers {
             // Labels name folders and page anchors: plain names only.
             let plain = !c.label.is_empty()
@@ -430,19 +500,48 @@ impl Grid {
                 for &speed in &self.speeds {
                     for maneuver in &self.maneuvers {
                         for controller in &self.controllers {
-                            cells.push(Cell {
+                            let cell = Cell {
                                 controller: controller.clone(),
                                 maneuver: maneuver.clone(),
                                 vehicle: vehicle.clone(),
                                 road,
                                 speed,
-                            });
+                                draw: None,
+                            };
+                            match self.samples {
+                                None => cells.push(cell),
+                                Some(n) => {
+                                    let key = cell.condition_key();
+                                    for i in 0..n {
+                                        cells.push(Cell {
+                                            draw: Some(Draw::of(
+                                                self.seed,
+                                                &key,
+                                                i,
+                                                &self.variation,
+                                            )),
+                                            ..cell.clone()
+                                        });
+                                    }
+                                }
+                            }
                         }
                     }
                 }
             }
         }
         cells
+    }
+}
+
+/// A count of samples: 1 to [`MAX_SAMPLES`].
+pub fn parse_samples(n: i64) -> Result<u32, String> {
+    if (1..=i64::from(MAX_SAMPLES)).contains(&n) {
+        Ok(n as u32)
+    } else {
+        Err(format!(
+            "samples = {n}: the number of samples per cell must be 1 to {MAX_SAMPLES}"
+        ))
     }
 }
 
@@ -541,6 +640,63 @@ mod tests {
         let mut g = Grid::quick();
         g.maneuvers.push("lane_change".into());
         assert!(g.check().unwrap_err().to_string().contains("twice"));
+    }
+
+    #[test]
+    fn a_sampled_grid_has_a_cell_per_sample_with_shared_draws() {
+        let dir = std::env::temp_dir().join(format!("yawlab-grid-s-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("grid.toml");
+        std::fs::write(
+            &path,
+            "samples = 3\nseed = 9\n[variation]\ncontroller_mu = [-0.1, 0.3]\n",
+        )
+        .unwrap();
+        let g = Grid::from_file(&path, Grid::quick()).unwrap();
+        assert_eq!((g.samples, g.seed), (Some(3), 9));
+        assert_eq!(g.variation.controller_mu.max, 0.3);
+        assert_eq!(
+            g.variation.plant_mass_share,
+            Variation::default().plant_mass_share
+        );
+        let cells = g.cells();
+        assert_eq!(cells.len(), 3 * Grid::quick().cells().len());
+        assert_eq!(cells[0].id(), "none/lane_change/seed_car/dry/nominal/s0");
+        assert_eq!(cells[2].id(), "none/lane_change/seed_car/dry/nominal/s2");
+        assert_eq!(cells[2].group_id(), "none/lane_change/seed_car/dry/nominal");
+        // The passive car and the PID meet the same draws in a condition, whatever the
+        // order of the lists.
+        assert_eq!(cells[1].draw, cells[4].draw);
+        assert_ne!(cells[0].draw, cells[1].draw);
+        let mut reversed = g.clone();
+        reversed.controllers.reverse();
+        reversed.maneuvers.reverse();
+        let again = reversed.cells();
+        for c in &cells {
+            let same = again.iter().find(|d| d.id() == c.id()).unwrap();
+            assert_eq!(same.draw, c.draw, "{}", c.id());
+        }
+        // Bad counts and ranges are refused, naming the key.
+        for (text, key) in [
+            ("samples = 0\n", "samples = 0"),
+            ("samples = -4\n", "samples = -4"),
+            (
+                "[variation]\nplant_mass_share = [0.1, -0.1]\n",
+                "variation.plant_mass_share",
+            ),
+            (
+                "[variation]\ncontroller_mass_share = [-1.5, 0.1]\n",
+                "variation.controller_mass_share",
+            ),
+            ("[variation]\nmass = [0, 1]\n", "mass"),
+        ] {
+            std::fs::write(&path, text).unwrap();
+            let e = Grid::from_file(&path, Grid::quick())
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(key) && e.contains("grid.toml"), "{text}: {e}");
+        }
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]

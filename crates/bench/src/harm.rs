@@ -1,5 +1,6 @@
 //! Do no harm: each controlled run against the passive car's run of the same cell (same
-//! maneuver, vehicle, road and speed). A controller does harm when
+//! maneuver, vehicle, road and speed; in a sampled grid, the same sample, whose draw is the
+//! same). A controller does harm when
 //!
 //! - its run ends worse: the car spins or leaves the course where the passive car did not;
 //! - its verdict is lost: the passive car passes the maneuver and the controlled car fails
@@ -148,6 +149,8 @@ pub fn harms(records: &[RunRecord]) -> Vec<Harm> {
             c.vehicle.clone(),
             c.road.name(),
             c.speed.name(),
+            // A sample meets the passive car's sample of the same draw.
+            c.draw.as_ref().map(|d| d.sample),
         )
     };
     let passive: HashMap<_, &Summary> = records

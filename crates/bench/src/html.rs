@@ -24,7 +24,7 @@ const STYLE: &str =
 h1{font-size:1.6em}h2{margin-top:2em;border-bottom:1px solid #ccc}h3{margin-bottom:.3em}\
 table{border-collapse:collapse;margin:.5em 0;font-size:.9em}th,td{border:1px solid #ccc;\
 padding:3px 8px;text-align:left}th{background:#f4f4f4}td.pass{background:#c9ecc9}\
-td.fail{background:#f6c4c4}td.error{background:#ffe08a}td.info{background:#e4e4e4}\
+td.fail{background:#f6c4c4}td.mixed{background:#f6deb0}td.error{background:#ffe08a}td.info{background:#e4e4e4}\
 td a{color:inherit;text-decoration:none;display:block}td.num{text-align:right}\
 .plots{display:flex;flex-wrap:wrap;gap:8px}svg.plot{border:1px solid #ddd;background:#fafafa}\
 svg text{font-family:system-ui,sans-serif}text.title{font-size:13px;font-weight:600}\
@@ -98,21 +98,14 @@ pub fn page(results: &Results, changes: Option<&[Change]>) -> String {
         for (m, row) in table.maneuvers.iter().zip(&table.cells) {
             let _ = write!(h, "<tr><th>{}</th>", escape(m));
             for cell in row {
-                match cell {
+                match cell.link() {
                     Some(r) => {
-                        let v = Verdict::of(r);
-                        let ending = r
-                            .summary()
-                            .filter(|s| s.ending != "completed" && s.ending != "finished")
-                            .map(|s| format!(" ({})", s.ending.replace('_', " ")))
-                            .unwrap_or_default();
                         let _ = write!(
                             h,
-                            "<td class=\"{}\"><a href=\"#{}\">{}{}</a></td>",
-                            v.class(),
+                            "<td class=\"{}\"><a href=\"#{}\">{}</a></td>",
+                            cell.class(),
                             anchor(&r.id),
-                            v.word(),
-                            escape(&ending)
+                            escape(&cell.text())
                         );
                     }
                     None => h.push_str("<td>-</td>"),
@@ -141,11 +134,53 @@ pub fn page(results: &Results, changes: Option<&[Change]>) -> String {
             r.errors
         );
     }
-    h.push_str("</table><h2>Runs</h2>");
+    h.push_str("</table>");
+    // A sampled grid shows each cell's worst and median sample (the others are in
+    // report.md and results.json), so the page stays quick to open whatever the number of
+    // samples.
+    let shown: Option<std::collections::HashSet<&str>> = results.grid.samples.map(|n| {
+        let stats = crate::stats::by_cell(runs);
+        let _ = write!(
+            h,
+            "<h2>Samples</h2><p class=\"note\">{n} samples per cell (seed {}): the pass rate \
+             with its 95 % Wilson interval, and each cell's worst and median sample, whose \
+             runs follow. Every sample's metrics and draw are in report.md and \
+             results.json.</p><table><tr><th>cell</th><th>passed</th><th>95 % interval</th>\
+             <th>worst sample</th><th>median sample</th></tr>",
+            results.grid.seed
+        );
+        for s in &stats {
+            let interval = if s.judged > 0 {
+                format!("{:.0}-{:.0} %", 100.0 * s.interval.0, 100.0 * s.interval.1)
+            } else {
+                "-".into()
+            };
+            let _ = write!(
+                h,
+                "<tr><td>{}</td><td class=\"num\">{} of {}</td><td>{}</td><td><a href=\"#{}\">{}</a></td><td><a href=\"#{}\">{}</a></td></tr>",
+                escape(&s.worst.cell.group_id()),
+                s.passed,
+                s.judged,
+                interval,
+                anchor(&s.worst.id),
+                escape(&s.worst.id),
+                anchor(&s.median.id),
+                escape(&s.median.id)
+            );
+        }
+        h.push_str("</table>");
+        stats
+            .iter()
+            .flat_map(|s| [s.worst.id.as_str(), s.median.id.as_str()])
+            .collect()
+    });
+    h.push_str("<h2>Runs</h2>");
     // Plots numbered through the page (their clip paths' ids).
     let mut plot_id = 0;
     for r in runs {
-        run_section(&mut h, r, &mut plot_id);
+        if shown.as_ref().is_none_or(|s| s.contains(r.id.as_str())) {
+            run_section(&mut h, r, &mut plot_id);
+        }
     }
     h.push_str("</body></html>\n");
     h

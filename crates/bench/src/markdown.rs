@@ -94,6 +94,75 @@ fn harm_section(md: &mut String, results: &Results) {
     let _ = writeln!(md);
 }
 
+/// A sampled grid's statistics per cell (nothing for a nominal grid).
+fn samples_section(md: &mut String, results: &Results) {
+    let Some(n) = results.grid.samples else {
+        return;
+    };
+    let v = &results.grid.variation;
+    let ranges = serde_json::to_value(v)
+        .ok()
+        .and_then(|x| x.as_object().cloned())
+        .map(|o| {
+            o.iter()
+                .map(|(k, x)| format!("{k} {x}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+        .unwrap_or_default();
+    let _ = writeln!(
+        md,
+        "## Samples\n\n{n} samples per cell, drawn with seed {} (uniform over: {ranges}). \
+         Pass rate with its 95 % Wilson interval; the worst and the median sample (plotted in \
+         index.html); per criterion that every sample reports, its median and its worst value \
+         over the samples.\n",
+        results.grid.seed
+    );
+    let stats = crate::stats::by_cell(&results.runs);
+    let _ = writeln!(
+        md,
+        "| cell | passed | 95 % interval | worst sample | median sample |\n|---|---|---|---|---|"
+    );
+    for s in &stats {
+        let interval = if s.judged > 0 {
+            format!("{:.0}-{:.0} %", 100.0 * s.interval.0, 100.0 * s.interval.1)
+        } else {
+            "-".into()
+        };
+        let _ = writeln!(
+            md,
+            "| {} | {} of {} | {interval} | {} | {} |",
+            cell(&s.worst.cell.group_id()),
+            s.passed,
+            s.judged,
+            cell(&s.worst.id),
+            cell(&s.median.id)
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\n| cell | criterion | median | worst | met by | limit |\n|---|---|---|---|---|---|"
+    );
+    for s in &stats {
+        for c in &s.criteria {
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} {} | {} {} | {} of {} | {} |",
+                cell(&s.worst.cell.group_id()),
+                cell(&c.name),
+                format_value(c.median),
+                cell(&c.unit),
+                format_value(c.worst),
+                cell(&c.unit),
+                c.passes,
+                c.n,
+                cell(&c.criterion)
+            );
+        }
+    }
+    let _ = writeln!(md);
+}
+
 /// The Markdown report of `results`, with the changes against a baseline if given.
 pub fn report(results: &Results, changes: Option<&[Change]>) -> String {
     let mut md = String::new();
@@ -173,25 +242,14 @@ pub fn report(results: &Results, changes: Option<&[Change]>) -> String {
         let _ = writeln!(md);
         for (m, row) in table.maneuvers.iter().zip(&table.cells) {
             let _ = write!(md, "| {} |", cell(m));
-            for cell in row {
-                let text = match cell {
-                    Some(r) => {
-                        let v = Verdict::of(r);
-                        match r.summary() {
-                            Some(s) if s.ending != "completed" && s.ending != "finished" => {
-                                format!("{} ({})", v.word(), s.ending)
-                            }
-                            _ => v.word().to_string(),
-                        }
-                    }
-                    None => "-".into(),
-                };
-                let _ = write!(md, " {text} |");
+            for c in row {
+                let _ = write!(md, " {} |", cell(&c.text()));
             }
             let _ = writeln!(md);
         }
         let _ = writeln!(md);
     }
+    samples_section(&mut md, results);
     let _ = writeln!(
         md,
         "## Runs\n\n| run | verdict | ending | real-time factor | controller calls | median call (us) | p99 call (us) | longest call (us) | QP iterations, mean | QP not solved | fallbacks |\n|---|---|---|---|---|---|---|---|---|---|---|"

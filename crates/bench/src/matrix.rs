@@ -65,8 +65,81 @@ pub struct ConditionTable<'a> {
     pub maneuvers: Vec<String>,
     /// The controllers (columns).
     pub controllers: Vec<String>,
-    /// `cells[row][column]`: the record, if the grid has it.
-    pub cells: Vec<Vec<Option<&'a RunRecord>>>,
+    /// `cells[row][column]`: the cell's samples (one record for a nominal run; none when
+    /// the grid does not have it).
+    pub cells: Vec<Vec<MatrixCell<'a>>>,
+}
+
+/// One cell of the summary matrix: its runs (the samples of a sampled grid).
+#[derive(Clone, Debug)]
+pub struct MatrixCell<'a> {
+    /// The runs, in sample order.
+    pub runs: Vec<&'a RunRecord>,
+}
+
+impl<'a> MatrixCell<'a> {
+    /// What the cell says: the verdict (and an ending other than completed or finished) of
+    /// a nominal run; `k/n pass (lo-hi %)` of samples, with the 95 % Wilson interval; `-`
+    /// when empty.
+    pub fn text(&self) -> String {
+        match self.runs.as_slice() {
+            [] => "-".into(),
+            [r] => {
+                let v = Verdict::of(r);
+                match r.summary() {
+                    Some(s) if s.ending != "completed" && s.ending != "finished" => {
+                        format!("{} ({})", v.word(), s.ending.replace('_', " "))
+                    }
+                    _ => v.word().to_string(),
+                }
+            }
+            runs => {
+                let s = crate::stats::SampleStats::of(runs.to_vec());
+                if s.judged == 0 {
+                    return format!("ran x{}", runs.len());
+                }
+                format!(
+                    "{}/{} pass ({:.0}-{:.0} %)",
+                    s.passed,
+                    s.judged,
+                    100.0 * s.interval.0,
+                    100.0 * s.interval.1
+                )
+            }
+        }
+    }
+
+    /// Its colour class: a nominal run's verdict; for samples `pass` when all passed,
+    /// `fail` when none did, `mixed` between, `error` when one could not run.
+    pub fn class(&self) -> &'static str {
+        match self.runs.as_slice() {
+            [] => "",
+            [r] => Verdict::of(r).class(),
+            runs => {
+                let s = crate::stats::SampleStats::of(runs.to_vec());
+                if s.errors > 0 {
+                    "error"
+                } else if s.judged == 0 {
+                    "info"
+                } else if s.passed == s.judged {
+                    "pass"
+                } else if s.passed == 0 {
+                    "fail"
+                } else {
+                    "mixed"
+                }
+            }
+        }
+    }
+
+    /// The run it links to: the nominal run, or the worst sample.
+    pub fn link(&self) -> Option<&'a RunRecord> {
+        match self.runs.as_slice() {
+            [] => None,
+            [r] => Some(r),
+            runs => Some(crate::stats::SampleStats::of(runs.to_vec()).worst),
+        }
+    }
 }
 
 /// The summary matrix: one table per condition, in the grid's order.
@@ -93,12 +166,16 @@ pub fn condition_tables(results: &Results) -> Vec<ConditionTable<'_>> {
                 .map(|m| {
                     controllers
                         .iter()
-                        .map(|c| {
-                            results.runs.iter().find(|r| {
-                                &r.cell.maneuver == m
-                                    && &r.cell.controller.label == c
-                                    && r.cell.condition() == condition
-                            })
+                        .map(|c| MatrixCell {
+                            runs: results
+                                .runs
+                                .iter()
+                                .filter(|r| {
+                                    &r.cell.maneuver == m
+                                        && &r.cell.controller.label == c
+                                        && r.cell.condition() == condition
+                                })
+                                .collect(),
                         })
                         .collect()
                 })

@@ -2,7 +2,9 @@
 //! parallel on a rayon pool of `jobs` threads. A cell that cannot be built (a broken file, a
 //! bad parameter) or that panics (a controller's bug) becomes an error record with its
 //! message; the rest of the grid goes on. Every run is deterministic (production sensors
-//! with seed 0), so the records do not depend on `jobs` but for wall-clock timing.
+//! with seed 0, or a sample's [`crate::variation::Draw`]: its sensor seed, its plant and
+//! the car its controller is built for), so the records do not depend on `jobs` but for
+//! wall-clock timing.
 
 use std::collections::HashMap;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -13,7 +15,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use yawlab_maneuvers::ManeuverOptions;
 use yawlab_sim::{Controller, RunSettings, SensorModel};
-use yawlab_vehicle::{load_vehicle, Vehicle};
+use yawlab_tire::Tire;
+use yawlab_vehicle::{load_vehicle_parts, Vehicle, VehicleParams};
 
 use crate::grid::{Cell, Grid};
 use crate::plot_data::Plot;
@@ -79,10 +82,30 @@ impl RunRecord {
 /// the caller's own (Python policies).
 pub type ControllerFactory = dyn Fn(&Cell, &Vehicle) -> Result<Box<dyn Controller>, String> + Sync;
 
-/// A registry controller with its parameter file, if any (errors name the file).
+/// A loaded vehicle of a grid: the nominal car and the parts it was built from (its
+/// parameters and its tires as read), which a sample varies.
+pub struct GridVehicle {
+    /// The nominal car.
+    pub nominal: Vehicle,
+    /// Its parameters and front and rear tires, unmounted.
+    pub parts: (VehicleParams, Tire, Tire),
+}
+
+impl GridVehicle {
+    /// Load a preset or a vehicle file.
+    pub fn load(spec: &str) -> Result<Self, String> {
+        let parts = load_vehicle_parts(spec).map_err(|e| e.to_string())?;
+        let nominal = Vehicle::new(parts.0.clone(), parts.1.clone(), parts.2.clone())
+            .map_err(|e| e.to_string())?;
+        Ok(Self { nominal, parts })
+    }
+}
+
+/// A registry controller with its parameter file, if any (errors name the file). For a
+/// sample, the friction it is told (`mu`) is the sample's, over the file's.
 pub fn registry_controller(cell: &Cell, vehicle: &Vehicle) -> Result<Box<dyn Controller>, String> {
     let c = &cell.controller;
-    let config = match &c.config {
+    let mut config = match &c.config {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
@@ -91,6 +114,17 @@ pub fn registry_controller(cell: &Cell, vehicle: &Vehicle) -> Result<Box<dyn Con
         }
         None => toml::Table::new(),
     };
+    if let Some(draw) = &cell.draw {
+        let told =
+            yawlab_controllers::params(&c.kind).is_some_and(|p| p.iter().any(|s| s.key == "mu"));
+        if told {
+            let road_mu = cell.road.mu();
+            config.insert(
+                "mu".into(),
+                toml::Value::Float(draw.controller_mu(road_mu.0.max(road_mu.1))),
+            );
+        }
+    }
     yawlab_controllers::build(&c.kind, vehicle, &config).map_err(|e| match &c.config {
         Some(path) => format!("{}: {e}", path.display()),
         None => e.to_string(),
@@ -120,17 +154,13 @@ pub fn run_grid_with(
         .build()
         .map_err(|e| format!("cannot start {} threads: {e}", options.jobs))?;
     // Each vehicle loaded once (a broken file is each of its cells' error).
-    let vehicles: HashMap<String, Result<Arc<Vehicle>, String>> = grid
+    let vehicles: HashMap<String, Result<Arc<GridVehicle>, String>> = grid
         .vehicles
         .iter()
-        .map(|v| {
-            (
-                v.clone(),
-                load_vehicle(v).map(Arc::new).map_err(|e| e.to_string()),
-            )
-        })
+        .map(|v| (v.clone(), GridVehicle::load(v).map(Arc::new)))
         .collect();
     let cells = grid.cells();
+    let sampled = grid.samples.is_some();
     let done = std::sync::atomic::AtomicUsize::new(0);
     let records = pool.install(|| {
         cells
@@ -149,6 +179,12 @@ pub fn run_grid_with(
                         },
                         plot: None,
                     }
+                } else if sampled {
+                    // A sample keeps its summary only: its trace and plots are made again
+                    // below if it is its cell's worst or median one.
+                    let mut r = run_cell(cell, &vehicles[&cell.vehicle], factory, None);
+                    r.plot = None;
+                    r
                 } else {
                     run_cell(
                         cell,
@@ -161,15 +197,47 @@ pub fn run_grid_with(
                 progress(&record, n);
                 record
             })
-            .collect()
+            .collect::<Vec<RunRecord>>()
     });
+    let mut records = records;
+    if sampled {
+        // The worst and the median sample of each cell run again (a run is a pure function
+        // of its cell) for their traces and plots.
+        let shown: Vec<usize> = {
+            let ids: std::collections::HashSet<String> = crate::stats::by_cell(&records)
+                .iter()
+                .flat_map(|s| [s.worst.id.clone(), s.median.id.clone()])
+                .collect();
+            (0..records.len())
+                .filter(|i| ids.contains(&records[*i].id) && records[*i].summary().is_some())
+                .collect()
+        };
+        let again: Vec<(usize, RunRecord)> = pool.install(|| {
+            shown
+                .par_iter()
+                .map(|&i| {
+                    let cell = &cells[i];
+                    let r = run_cell(
+                        cell,
+                        &vehicles[&cell.vehicle],
+                        factory,
+                        options.folder.as_deref(),
+                    );
+                    (i, r)
+                })
+                .collect()
+        });
+        for (i, r) in again {
+            records[i].plot = r.plot;
+        }
+    }
     Ok(records)
 }
 
 /// One cell: built, run, its trace written; an error or a panic is its record's message.
 pub fn run_cell(
     cell: &Cell,
-    vehicle: &Result<Arc<Vehicle>, String>,
+    vehicle: &Result<Arc<GridVehicle>, String>,
     factory: &ControllerFactory,
     folder: Option<&Path>,
 ) -> RunRecord {
@@ -209,14 +277,25 @@ pub fn run_cell(
 
 fn simulate_cell(
     cell: &Cell,
-    vehicle: &Result<Arc<Vehicle>, String>,
+    vehicle: &Result<Arc<GridVehicle>, String>,
     factory: &ControllerFactory,
     folder: Option<&Path>,
     id: &str,
 ) -> Result<(Summary, Plot), String> {
-    let vehicle = vehicle.as_ref().map_err(|e| e.clone())?;
+    let loaded = vehicle.as_ref().map_err(|e| e.clone())?;
     let c = &cell.controller;
-    let mut controller = factory(cell, vehicle)?;
+    // A sample's plant and the car its controller is built for; else the nominal car for
+    // both.
+    let (sample_plant, sample_model) = match &cell.draw {
+        Some(d) => (
+            Some(d.plant(&loaded.parts)?),
+            Some(d.controller_car(&loaded.parts)?),
+        ),
+        None => (None, None),
+    };
+    let vehicle = sample_plant.as_ref().unwrap_or(&loaded.nominal);
+    let model = sample_model.as_ref().unwrap_or(&loaded.nominal);
+    let mut controller = factory(cell, model)?;
     let mut options = ManeuverOptions {
         body_width_m: Some(vehicle.params().geometry.body_width_m),
         ..ManeuverOptions::default()
@@ -231,7 +310,7 @@ fn simulate_cell(
     options.speed_kmh = cell.speed.speed_kmh(nominal);
     let maneuver = yawlab_maneuvers::build(&cell.maneuver, &options).ok_or_else(unknown)?;
     let settings = RunSettings {
-        sensors: SensorModel::production(0),
+        sensors: SensorModel::production(cell.draw.as_ref().map_or(0, |d| d.sensor_seed)),
         ..RunSettings::default()
     };
     let result = run_full(vehicle, &*maneuver, &mut *controller, &settings, false);

@@ -22,6 +22,7 @@ fn controllers_do_no_harm_beyond_documented_trade_offs() {
         vehicles: ["seed_car", "sedan", "ev_awd"].map(String::from).to_vec(),
         roads: vec![RoadCondition::Wet, RoadCondition::SplitMu],
         speeds: vec![SpeedCondition::Nominal],
+        ..Grid::quick()
     };
     let options = RunOptions {
         jobs: 0,

@@ -15,7 +15,9 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::Parser;
 use yawlab_bench::baseline::ChangeKind;
-use yawlab_bench::grid::{parse_roads, parse_speeds, ControllerEntry, Grid, GridError};
+use yawlab_bench::grid::{
+    parse_roads, parse_samples, parse_speeds, ControllerEntry, Grid, GridError,
+};
 use yawlab_bench::matrix::Verdict;
 use yawlab_bench::results::Results;
 use yawlab_bench::runner::{run_grid, RunOptions, RunRecord};
@@ -33,7 +35,7 @@ use yawlab_bench::runner::{run_grid, RunOptions, RunRecord};
         of the catalogue, for each preset vehicle, on the dry, wet and snow roads at the \
         standard's speed; --quick is a small one.",
     after_help = "Examples:\n  bench --quick\n  bench --controllers none,pid --maneuvers \
-        lane_change,sine_with_dwell --roads dry,snow --jobs 2\n  bench --grid grid.toml --out \
+        lane_change,sine_with_dwell --roads dry,snow --jobs 2\n  bench --quick --samples 20 --seed 1\n  bench --grid grid.toml --out \
         report/ --baseline old/results.json\n\nExit status: 0 report written; 1 a file \
         could not be read or written; 2 usage error; 3 with --baseline, a pass turned into \
         a fail"
@@ -61,6 +63,14 @@ pub struct Cli {
     /// dry and wet.
     #[arg(long)]
     pub quick: bool,
+    /// Monte Carlo: run each cell N times, each sample with its own sensor seed, controller
+    /// model mismatch and plant variation (ranges: the grid file's [variation] table); the
+    /// report gives pass rates with 95 % intervals. Default: one nominal run per cell.
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub samples: Option<i64>,
+    /// Seed of the samples' draws (default 0, or the grid file's).
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
     /// Output folder.
     #[arg(long, default_value = "report")]
     pub out: PathBuf,
@@ -126,6 +136,15 @@ pub fn grid_of(cli: &Cli) -> Result<Grid, CmdError> {
     }
     if let Some(s) = &cli.speeds {
         grid.speeds = parse_speeds(s).map_err(usage)?;
+    }
+    if let Some(n) = cli.samples {
+        grid.samples = Some(parse_samples(n).map_err(|e| CmdError {
+            code: 1,
+            message: format!("--samples: {e}"),
+        })?);
+    }
+    if let Some(seed) = cli.seed {
+        grid.seed = seed;
     }
     grid.check().map_err(usage)?;
     Ok(grid)

@@ -82,12 +82,51 @@ fn a_small_grid_writes_its_report_the_same_whatever_the_jobs() {
     }
     assert!(md.contains("| maneuver | none | pid |"), "{md}");
     assert!(md.contains("| lane_change | pass | pass |"), "{md}");
-    check_html(&one, &a);
+    check_html(&one, a.runs.len());
+}
+
+#[test]
+fn a_sampled_grid_gives_pass_rates_and_the_same_results_whatever_the_jobs() {
+    let (one, two) = (tmp("samples1"), tmp("samples2"));
+    for (dir, jobs) in [(&one, "1"), (&two, "2")] {
+        let o = small(dir, jobs, &["--samples", "3", "--seed", "5"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let a = Results::read(&one.join("results.json")).unwrap();
+    let b = Results::read(&two.join("results.json")).unwrap();
+    assert_eq!(a.runs.len(), 24);
+    assert_eq!((a.grid.samples, a.grid.seed), (Some(3), 5));
+    assert_eq!(a.without_timing(), b.without_timing());
+    // Each run carries its draw; the passive car and the PID meet the same ones.
+    for run in &a.runs {
+        let draw = run.cell.draw.as_ref().expect("a draw");
+        assert!(
+            run.id.ends_with(&format!("/s{}", draw.sample)),
+            "{}",
+            run.id
+        );
+        let twin = run.id.replacen("none/", "pid/", 1);
+        let other = a.runs.iter().find(|r| r.id == twin).unwrap();
+        assert_eq!(other.cell.draw.as_ref(), Some(draw));
+    }
+    // Traces only for each cell's worst and median sample: 1 or 2 of 3 per cell.
+    let traces = a
+        .runs
+        .iter()
+        .filter(|r| one.join("runs").join(&r.id).join("trace.csv").exists())
+        .count();
+    assert!((8..=16).contains(&traces), "{traces} traces");
+    let md = std::fs::read_to_string(one.join("report.md")).unwrap();
+    assert!(md.contains("## Samples"), "{md}");
+    assert!(md.contains("3 samples per cell, drawn with seed 5"), "{md}");
+    assert!(md.contains(" pass ("), "pass rates in the matrix\n{md}");
+    // One matrix cell per cell of the grid, linked to its worst sample's plotted section.
+    check_html(&one, 8);
 }
 
 /// `index.html` parses as XML; its matrix has a coloured, linked cell per run, each link
 /// leads to that run's section, and each section has its plots as SVG elements.
-fn check_html(dir: &Path, results: &Results) {
+fn check_html(dir: &Path, matrix_cells: usize) {
     let text = std::fs::read_to_string(dir.join("index.html")).unwrap();
     let doc = roxmltree::Document::parse_with_options(
         &text,
@@ -105,11 +144,11 @@ fn check_html(dir: &Path, results: &Results) {
                 .any(|a| a.attribute("class") == Some("matrix"))
         })
         .collect();
-    assert_eq!(cells.len(), results.runs.len());
+    assert_eq!(cells.len(), matrix_cells);
     for cell in &cells {
         let class = cell.attribute("class").unwrap();
         assert!(
-            ["pass", "fail", "error", "info"].contains(&class),
+            ["pass", "fail", "error", "info", "mixed"].contains(&class),
             "{class}"
         );
         let link = cell.first_element_child().unwrap();
@@ -135,8 +174,10 @@ fn check_html(dir: &Path, results: &Results) {
             assert!(labels.iter().all(|l| l.contains('(')), "{labels:?}");
         }
     }
-    // The passive car on snow fails the lane change: a red cell in the snow table.
-    assert!(cells.iter().any(|c| c.attribute("class") == Some("fail")));
+    // The passive car on snow fails the lane change: a red (or, sampled, a mixed) cell.
+    assert!(cells
+        .iter()
+        .any(|c| matches!(c.attribute("class"), Some("fail" | "mixed"))));
 }
 
 #[test]
