@@ -33,7 +33,7 @@ def test_python_policies_join_the_report(tmp_path):
     assert summary["runs"] == 8 and summary["errors"] == 0, summary
     assert summary["regressions"] is None
     results = json.loads((out / "results.json").read_text())
-    assert results["schema_version"] == 1
+    assert results["schema_version"] == 2
     runs = {r["id"]: r for r in results["runs"]}
     damper = runs["damper/lane_change/seed_car/dry/nominal"]["outcome"]
     assert damper["status"] == "ran"

@@ -9,12 +9,17 @@
 //! lower, `>=` or `>` higher, and `|value| ...` judges the magnitude. Metrics without a
 //! criterion are not judged (the ending and the verdict speak for them); the opposite moves
 //! are improvements. Wall-clock figures are never compared.
+//!
+//! When either side is a sampled grid, cells are compared by their pass rates instead: a
+//! rate below the baseline's 95 % Wilson interval is a regression
+//! (`compare_pass_rates`).
 
 use serde::Serialize;
 
 use crate::matrix::Verdict;
 use crate::results::{is_timing, Results};
 use crate::runner::Outcome;
+use crate::stats::SampleStats;
 
 /// A metric's change beyond this share of its old value counts.
 pub const RELATIVE_TOLERANCE: f64 = 0.05;
@@ -52,6 +57,9 @@ pub struct Change {
 /// The changes from `baseline` to `now`, regressions first, then worse metrics, then
 /// improvements; and the ids of runs in only one of them.
 pub fn compare(baseline: &Results, now: &Results) -> (Vec<Change>, Vec<String>) {
+    if baseline.grid.samples.is_some() || now.grid.samples.is_some() {
+        return compare_pass_rates(baseline, now);
+    }
     let mut changes = Vec::new();
     let mut unmatched = Vec::new();
     for run in &now.runs {
@@ -158,6 +166,60 @@ pub fn compare(baseline: &Results, now: &Results) -> (Vec<Change>, Vec<String>) 
     for old in &baseline.runs {
         if !now.runs.iter().any(|r| r.id == old.id) {
             unmatched.push(old.id.clone());
+        }
+    }
+    changes.sort_by_key(|c| c.kind);
+    (changes, unmatched)
+}
+
+/// A pass rate in words: `k/n (lo-hi %)`.
+fn rate_words(s: &SampleStats) -> String {
+    format!(
+        "{}/{} ({:.0}-{:.0} %)",
+        s.passed,
+        s.judged,
+        100.0 * s.interval.0,
+        100.0 * s.interval.1
+    )
+}
+
+/// [`compare`] when either side is sampled: per cell (its samples together), a pass rate
+/// below the baseline's 95 % Wilson interval is a **regression**, above it **better**; more
+/// samples that could not run is a regression. (A nominal side is a cell of one sample, so
+/// its interval is wide: one run says little.)
+fn compare_pass_rates(baseline: &Results, now: &Results) -> (Vec<Change>, Vec<String>) {
+    let old = crate::stats::by_cell(&baseline.runs);
+    let new = crate::stats::by_cell(&now.runs);
+    let mut changes = Vec::new();
+    let mut unmatched = Vec::new();
+    for n in &new {
+        let id = n.worst.cell.group_id();
+        let Some(o) = old.iter().find(|o| o.worst.cell.group_id() == id) else {
+            unmatched.push(id);
+            continue;
+        };
+        let change = |kind, what: &str| Change {
+            kind,
+            run: id.clone(),
+            what: what.into(),
+            before: rate_words(o),
+            now: rate_words(n),
+        };
+        if n.errors > o.errors {
+            changes.push(change(ChangeKind::Regression, "samples that could not run"));
+        }
+        if let (Some(p), Some(_)) = (n.pass_rate(), o.pass_rate()) {
+            if p < o.interval.0 {
+                changes.push(change(ChangeKind::Regression, "pass rate"));
+            } else if p > o.interval.1 {
+                changes.push(change(ChangeKind::Better, "pass rate"));
+            }
+        }
+    }
+    for o in &old {
+        let id = o.worst.cell.group_id();
+        if !new.iter().any(|n| n.worst.cell.group_id() == id) {
+            unmatched.push(id);
         }
     }
     changes.sort_by_key(|c| c.kind);

@@ -8,8 +8,13 @@ use serde::{Deserialize, Serialize};
 use crate::grid::Grid;
 use crate::runner::RunRecord;
 
-/// The schema's version: raised when a field changes meaning or goes away.
-pub const SCHEMA_VERSION: u32 = 1;
+/// The schema's version: raised when a field changes meaning or goes away. 2: sampled
+/// grids (the grid's `samples`, `seed` and `variation`, each cell's `draw`, run ids with
+/// `/s<i>`); a version 1 file reads as a nominal grid.
+pub const SCHEMA_VERSION: u32 = 2;
+
+/// The oldest schema version this yawlab reads.
+pub const OLDEST_SCHEMA_VERSION: u32 = 1;
 
 /// A benchmark's results.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -48,7 +53,9 @@ pub enum ResultsError {
         message: String,
     },
     /// Another schema version.
-    #[error("{path}: schema version {found}, this yawlab reads version {SCHEMA_VERSION}")]
+    #[error(
+        "{path}: schema version {found}, this yawlab reads versions {OLDEST_SCHEMA_VERSION} to {SCHEMA_VERSION}"
+    )]
     Version {
         /// The file.
         path: String,
@@ -94,7 +101,7 @@ impl Results {
                 path: name.clone(),
                 message: "no schema_version".into(),
             })? as u32;
-        if found != SCHEMA_VERSION {
+        if !(OLDEST_SCHEMA_VERSION..=SCHEMA_VERSION).contains(&found) {
             return Err(ResultsError::Version { path: name, found });
         }
         serde_json::from_value(value).map_err(|e| ResultsError::Parse {
@@ -144,4 +151,51 @@ pub fn is_timing(name: &str, _unit: &str) -> bool {
     ]
     .iter()
     .any(|w| name.contains(w))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::runner::{Outcome, RunRecord};
+
+    #[test]
+    fn version_1_files_still_read_and_unknown_versions_do_not() {
+        let grid = Grid::quick();
+        let cell = grid.cells()[0].clone();
+        let results = Results::new(
+            grid,
+            vec![RunRecord {
+                id: cell.id(),
+                cell,
+                outcome: Outcome::Error {
+                    message: "x".into(),
+                },
+                plot: None,
+            }],
+            1.0,
+            1,
+        );
+        let mut v: serde_json::Value = serde_json::from_str(&results.to_json()).unwrap();
+        // What a version 1 writer wrote: no samples, seed, variation or draws.
+        v["schema_version"] = 1.into();
+        let g = v["grid"].as_object_mut().unwrap();
+        g.remove("seed");
+        g.remove("variation");
+        let dir = std::env::temp_dir().join(format!("yawlab-results-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("results.json");
+        std::fs::write(&path, v.to_string()).unwrap();
+        let read = Results::read(&path).unwrap();
+        assert_eq!(read.schema_version, 1);
+        assert_eq!(read.grid.samples, None);
+        assert_eq!(read.runs, results.runs);
+        v["schema_version"] = 3.into();
+        std::fs::write(&path, v.to_string()).unwrap();
+        let e = Results::read(&path).unwrap_err().to_string();
+        assert!(
+            e.contains("schema version 3") && e.contains("1 to 2"),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }

@@ -122,6 +122,67 @@ fn a_sampled_grid_gives_pass_rates_and_the_same_results_whatever_the_jobs() {
     assert!(md.contains(" pass ("), "pass rates in the matrix\n{md}");
     // One matrix cell per cell of the grid, linked to its worst sample's plotted section.
     check_html(&one, 8);
+    // Against itself: no change. Against a doctored baseline in which a cell that failed
+    // every sample passed them all: its pass rate (0 of 3) is below the baseline's interval
+    // (3 of 3: 44-100 %), a regression, exit 3.
+    let results = one.join("results.json");
+    let o = small(
+        &tmp("samples3"),
+        "2",
+        &[
+            "--samples",
+            "3",
+            "--seed",
+            "5",
+            "--baseline",
+            results.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("0 regressions"), "{}", stderr(&o));
+    let mut doctored = Results::read(&results).unwrap();
+    let group = doctored
+        .runs
+        .iter()
+        .map(|r| r.cell.group_id())
+        .find(|g| {
+            a.runs
+                .iter()
+                .filter(|r| &r.cell.group_id() == g)
+                .all(|r| r.summary().is_some_and(|s| s.passed == Some(false)))
+        })
+        .expect("a cell that fails every sample (the passive car on snow)");
+    for r in doctored
+        .runs
+        .iter_mut()
+        .filter(|r| r.cell.group_id() == group)
+    {
+        if let Outcome::Ran { summary } = &mut r.outcome {
+            summary.passed = Some(true);
+        }
+    }
+    let path = one.join("doctored.json");
+    std::fs::write(&path, doctored.to_json()).unwrap();
+    let o = small(
+        &tmp("samples4"),
+        "2",
+        &[
+            "--samples",
+            "3",
+            "--seed",
+            "5",
+            "--baseline",
+            path.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(&format!(
+            "Regression: {group} pass rate: 3/3 (44-100 %) -> 0/3 (0-56 %)"
+        )),
+        "{}",
+        stderr(&o)
+    );
 }
 
 /// `index.html` parses as XML; its matrix has a coloured, linked cell per run, each link
