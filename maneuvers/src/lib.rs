@@ -26,7 +26,7 @@ pub mod sine_with_dwell;
 pub mod split_mu_braking;
 pub mod step_steer;
 
-pub use options::ManeuverOptions;
+pub use options::{ManeuverOptions, MAX_MU, MAX_SPEED_KMH};
 use yawlab_sim::Maneuver;
 
 /// The maneuvers by name, in catalogue order, with a one-line description each.

@@ -45,3 +45,10 @@ def test_bad_arguments_are_clear_errors():
         yawlab.run_maneuver("lane_change", "pid", config={"kp": [1, 2]})
     with pytest.raises(ValueError, match="config"):
         yawlab.run_maneuver("lane_change", lambda obs: np.zeros(4), config={"kp": 1.0})
+
+
+def test_a_speed_beyond_the_plant_is_refused_naming_the_limit():
+    with pytest.raises(ValueError, match="250 km/h"):
+        yawlab.run_maneuver("lane_change", "none", speed_kmh=1e9)
+    with pytest.raises(ValueError, match="mu = 2.5"):
+        yawlab.run_maneuver("lane_change", "none", mu=2.5)

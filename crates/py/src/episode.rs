@@ -114,6 +114,7 @@ impl AgentEpisode {
             duration_s: spec.duration_s,
             body_width_m: Some(p.geometry.body_width_m),
         };
+        options.check().map_err(PyValueError::new_err)?;
         let m: Box<dyn Maneuver> = match (spec.maneuver.as_str(), spec.amplitude_factor) {
             ("sine_with_dwell", Some(amplitude_factor)) => {
                 let mut swd = SineWithDwell::new(&options);

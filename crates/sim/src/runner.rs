@@ -69,6 +69,10 @@ pub struct RunResult {
     pub ending: Ending,
     /// Simulated time, s.
     pub simulated_s: f64,
+    /// The run's planned duration, s (the settings' or the maneuver's).
+    pub duration_s: f64,
+    /// The plant step, s.
+    pub dt_s: f64,
     /// Wall-clock time of the run, s.
     pub wall_s: f64,
     /// Controller timing.
@@ -79,6 +83,53 @@ pub struct RunResult {
 }
 
 impl RunResult {
+    /// What in this run contradicts itself, in words (`None`: nothing): it simulated no
+    /// time; it ended `Completed` (its duration ran out) more than a step before its
+    /// duration, or `Finished` (the maneuver's own end) after it; it spun or left the course
+    /// and still passed; a metric, a controller statistic or a trace sample is not finite.
+    pub fn contradiction(&self) -> Option<String> {
+        if !(self.simulated_s.is_finite() && self.simulated_s > 0.0) {
+            return Some(format!("it simulated {} s", self.simulated_s));
+        }
+        let step = self.dt_s.max(1e-9);
+        match self.ending {
+            Ending::Completed if self.simulated_s < self.duration_s - 1.5 * step => {
+                return Some(format!(
+                    "it ended completed after {} s of its {} s",
+                    self.simulated_s, self.duration_s
+                ));
+            }
+            Ending::Finished if self.simulated_s > self.duration_s + 1.5 * step => {
+                return Some(format!(
+                    "it finished after {} s, beyond its {} s",
+                    self.simulated_s, self.duration_s
+                ));
+            }
+            Ending::Spun | Ending::LeftCourse if self.report.passed() == Some(true) => {
+                return Some(format!("it ended {:?} and passed", self.ending));
+            }
+            _ => {}
+        }
+        if let Some(m) = self
+            .report
+            .metrics
+            .iter()
+            .chain(&self.controller_statistics)
+            .find(|m| !m.value.is_finite())
+        {
+            return Some(format!("'{}' is {}", m.name, m.value));
+        }
+        for name in self.trace.names() {
+            if let Some(i) = self.trace.channel(name).iter().position(|v| !v.is_finite()) {
+                return Some(format!(
+                    "trace channel {name} is {} at sample {i}",
+                    self.trace.channel(name)[i]
+                ));
+            }
+        }
+        None
+    }
+
     /// Simulated time over wall-clock time.
     pub fn realtime_factor(&self) -> f64 {
         if self.wall_s > 0.0 {
@@ -127,6 +178,7 @@ pub fn run(
         timing.median_s = rank(0.5);
         timing.p99_s = rank(0.99);
     }
+    let duration_s = episode.duration_s();
     let (trace, ending, simulated_s) = episode.finish();
     let report = maneuver.evaluate(vehicle, &trace, ending);
     let mut controller_statistics = controller.statistics();
@@ -135,6 +187,8 @@ pub fn run(
     }
     RunResult {
         simulated_s,
+        duration_s,
+        dt_s: settings.dt_s,
         trace,
         report,
         ending,

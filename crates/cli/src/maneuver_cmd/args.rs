@@ -101,8 +101,9 @@ pub struct Cli {
     #[arg(long, value_name = "FILE.tir")]
     pub tire: Option<PathBuf>,
 
-    /// Entry speed, km/h, > 0 [default: the maneuver's].
-    #[arg(long, value_name = "KM/H", allow_hyphen_values = true, value_parser = parse_positive)]
+    /// Entry speed, km/h, > 0 and at most 250 (what the plant and its tire files are
+    /// validated for) [default: the maneuver's].
+    #[arg(long, value_name = "KM/H", allow_hyphen_values = true, value_parser = parse_speed)]
     pub speed: Option<f64>,
 
     /// Road friction multiplier, uniform, >= 0 [default: the maneuver's, 1.0 = dry].
@@ -169,6 +170,20 @@ pub fn parse_positive(text: &str) -> Result<f64, String> {
         Ok(v)
     } else {
         Err(format!("{text} is not > 0"))
+    }
+}
+
+/// An entry speed, km/h: > 0 and at most [`yawlab_maneuvers::MAX_SPEED_KMH`].
+pub fn parse_speed(text: &str) -> Result<f64, String> {
+    let v = parse_positive(text)?;
+    if v <= yawlab_maneuvers::MAX_SPEED_KMH {
+        Ok(v)
+    } else {
+        Err(format!(
+            "{text} km/h is above {} km/h, the fastest entry speed the plant and its tire files \
+             are validated for",
+            yawlab_maneuvers::MAX_SPEED_KMH
+        ))
     }
 }
 
@@ -239,6 +254,7 @@ mod tests {
         for (opt, val) in [
             ("--speed", "0"),
             ("--speed", "-10"),
+            ("--speed", "1e9"),
             ("--mu", "-0.5"),
             ("--mu", "nan"),
             ("--split-mu", "0.5"),
@@ -253,5 +269,8 @@ mod tests {
             let msg = e.to_string();
             assert!(msg.contains(opt) && msg.contains(val), "{msg}");
         }
+        // The speed's limit is named.
+        let e = Cli::try_parse_from(["maneuver", "x", "--speed", "1e9"]).unwrap_err();
+        assert!(e.to_string().contains("250 km/h"), "{e}");
     }
 }

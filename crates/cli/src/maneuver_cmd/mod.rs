@@ -114,6 +114,7 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), CmdError> {
         duration_s: cli.duration,
         body_width_m: Some(vehicle.params().geometry.body_width_m),
     };
+    options.check().map_err(CmdError::Usage)?;
     let maneuver = yawlab_maneuvers::build(name, &options).ok_or_else(|| {
         CmdError::Usage(format!(
             "maneuver '{name}' is listed but cannot be built; {}",
