@@ -24,8 +24,16 @@ pub fn wilson_interval(passes: usize, n: usize) -> (f64, f64) {
     let centre = (p + z2 / (2.0 * n)) / denominator;
     let half = Z_95 * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt() / denominator;
     // At 0 and n passes the ends are 0 and 1 exactly (the formula leaves a rounding hair).
-    let lo = if passes == 0 { 0.0 } else { (centre - half).max(0.0) };
-    let hi = if passes as f64 == n { 1.0 } else { (centre + half).min(1.0) };
+    let lo = if passes == 0 {
+        0.0
+    } else {
+        (centre - half).max(0.0)
+    };
+    let hi = if passes as f64 == n {
+        1.0
+    } else {
+        (centre + half).min(1.0)
+    };
     (lo, hi)
 }
 
