@@ -78,7 +78,8 @@ pub struct Estimate {
 pub const MODEL_TIME_CONSTANT_S: f64 = 0.3;
 /// Speed below which the sideslip estimate is 0, m/s.
 pub const MIN_SPEED_MPS: f64 = 3.0;
-/// Lowest friction the estimator assumes, dimensionless.
+/// Lowest friction the estimator assumes, dimensionless (or the configured `mu`, when that
+/// is lower).
 pub const MIN_MU: f64 = 0.1;
 /// Recovery rate of the friction estimate toward the configured value, 1/s.
 pub const MU_RECOVERY_PER_S: f64 = 0.2;
@@ -111,6 +112,12 @@ impl Estimator {
             mu: mu_max,
             last_time_s: None,
         }
+    }
+
+    /// The lowest friction the estimate takes: [`MIN_MU`], or the configured friction when
+    /// that is lower (a controller told 0.05 never assumes more).
+    fn floor(&self) -> f64 {
+        MIN_MU.min(self.mu_max)
     }
 
     /// Back to the start of a run.
@@ -194,16 +201,16 @@ impl Estimator {
             let weight = car.mass_kg * g;
             if sensitivity > MIN_SENSITIVITY_G * weight && side * f0 > 0.0 {
                 let target = mu0 + (car.mass_kg * ay.abs() - side * f0) / sensitivity;
-                let target = target.clamp(MIN_MU, self.mu_max);
+                let target = target.clamp(self.floor(), self.mu_max);
                 self.mu += (dt / (MU_TIME_CONSTANT_S + dt)) * (target - self.mu);
             } else {
                 self.mu += MU_RECOVERY_PER_S * dt;
             }
-            self.mu = self.mu.max(used).clamp(MIN_MU, self.mu_max);
+            self.mu = self.mu.max(used).clamp(self.floor(), self.mu_max);
         } else if self.estimate_mu {
             self.mu = (self.mu + MU_RECOVERY_PER_S * dt)
                 .max(used)
-                .clamp(MIN_MU, self.mu_max);
+                .clamp(self.floor(), self.mu_max);
         } else {
             self.mu = self.mu_max;
         }

@@ -10,6 +10,7 @@ mod common;
 
 use common::{maneuver, run, vehicle, ACTIVE};
 use yawlab_maneuvers::ManeuverOptions;
+use yawlab_sim::RunSettings;
 
 /// (RMS error, peak error, RMS of the true sideslip), rad, over the samples above 5 m/s.
 fn errors(r: &yawlab_sim::RunResult) -> (f64, f64, f64) {
@@ -112,5 +113,28 @@ fn estimates_on_dry_wet_and_snow_over_seeds() {
         // snow; worst of five seeds).
         assert!(worst_rms < 0.5f64.to_radians(), "mu {mu}: {worst_rms}");
         assert!(worst_mu < 0.15, "mu {mu}: friction RMS error {worst_mu}");
+    }
+}
+
+/// A controller told a friction below the estimator's floor (0.1) keeps to it: no panic,
+/// the estimate never above what it was told (found by the bench's random sweep).
+#[test]
+fn a_friction_told_below_the_floor_is_kept() {
+    let v = vehicle("seed_car");
+    let m = maneuver(
+        "lane_change",
+        &v,
+        ManeuverOptions {
+            mu: Some(0.2),
+            ..ManeuverOptions::default()
+        },
+    );
+    for name in ACTIVE {
+        let table: toml::Table = "mu = 0.05".parse().unwrap();
+        let mut c = yawlab_controllers::build(name, &v, &table).unwrap();
+        let r = yawlab_sim::run(&v, &*m, &mut *c, &RunSettings::default());
+        let mu = r.trace.channel("controller_mu_estimate");
+        assert!(!mu.is_empty(), "{name}");
+        assert!(mu.iter().all(|m| *m <= 0.05 + 1e-12), "{name}");
     }
 }

@@ -20,6 +20,9 @@ pub struct ManeuverOptions {
     /// the lane change's default width until the maneuver sees the vehicle.
     #[serde(default)]
     pub body_width_m: Option<f64>,
+    /// A road of the caller's (patches of friction, say), overriding `mu` and `split_mu`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub road: Option<Road>,
 }
 
 /// Highest entry speed a maneuver takes, km/h (250 km/h, 69 m/s): the fastest yawlab's
@@ -68,6 +71,36 @@ impl ManeuverOptions {
             mu("split_mu (left)", l)?;
             mu("split_mu (right)", r)?;
         }
+        if let Some(road) = &self.road {
+            use yawlab_vehicle::Friction;
+            match &road.friction {
+                Friction::Uniform { mu: m } => mu("road mu", *m)?,
+                Friction::SplitMu {
+                    mu_left, mu_right, ..
+                } => {
+                    mu("road mu_left", *mu_left)?;
+                    mu("road mu_right", *mu_right)?;
+                }
+                Friction::Patches { base_mu, patches } => {
+                    mu("road base_mu", *base_mu)?;
+                    for (i, p) in patches.iter().enumerate() {
+                        mu(&format!("road patch {i} mu"), p.mu)?;
+                        if !(p.x_min_m <= p.x_max_m && p.y_min_m <= p.y_max_m) {
+                            return Err(format!(
+                                "road patch {i}: x {}..{} m, y {}..{} m is not a rectangle",
+                                p.x_min_m, p.x_max_m, p.y_min_m, p.y_max_m
+                            ));
+                        }
+                    }
+                }
+            }
+            if !road.grade_rad.is_finite() || road.grade_rad.abs() > 0.3 {
+                return Err(format!(
+                    "road grade_rad = {}: a grade must be finite and within 0.3 rad",
+                    road.grade_rad
+                ));
+            }
+        }
         if let Some(d) = self.duration_s {
             if !(d.is_finite() && d > 0.0) {
                 return Err(format!(
@@ -83,11 +116,13 @@ impl ManeuverOptions {
         self.speed_kmh.unwrap_or(default_kmh) / 3.6
     }
 
-    /// The road: split-mu if asked, else uniform `mu` (1.0), mirrored with the maneuver.
+    /// The road: the caller's if given, else split-mu if asked, else uniform `mu` (1.0),
+    /// mirrored with the maneuver.
     pub fn road(&self) -> Road {
-        let road = match self.split_mu {
-            Some((l, r)) => Road::split_mu(l, r),
-            None => Road::uniform(self.mu.unwrap_or(1.0)),
+        let road = match (&self.road, self.split_mu) {
+            (Some(road), _) => road.clone(),
+            (None, Some((l, r))) => Road::split_mu(l, r),
+            (None, None) => Road::uniform(self.mu.unwrap_or(1.0)),
         };
         if self.mirrored {
             road.mirrored()

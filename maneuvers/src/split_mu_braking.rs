@@ -151,7 +151,7 @@ impl SplitMuBraking {
     /// The ISO 14512 run from `options`: split mu 1.0 left / 0.2 right unless `split_mu` or
     /// `mu` is given, 100 km/h unless `speed_kmh` is, sides swapped when mirrored.
     pub fn new(options: &ManeuverOptions) -> Self {
-        let road = if options.split_mu.is_some() || options.mu.is_some() {
+        let road = if options.split_mu.is_some() || options.mu.is_some() || options.road.is_some() {
             options.road()
         } else {
             let (high, low) = DEFAULT_SPLIT_MU;

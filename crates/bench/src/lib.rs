@@ -19,6 +19,7 @@
 //! - [`markdown`]: the Markdown report, `report.md`.
 //! - [`html`]: the page, `index.html`, with [`svg`] plots.
 //! - [`report`]: the report folder, all of the above written at once.
+//! - [`sweep`]: the random robustness sweep, whole scenarios drawn at random.
 #![warn(missing_docs)]
 
 pub mod baseline;
@@ -34,4 +35,5 @@ pub mod runner;
 pub mod stats;
 pub mod summary;
 pub mod svg;
+pub mod sweep;
 pub mod variation;

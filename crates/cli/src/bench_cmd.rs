@@ -35,10 +35,10 @@ use yawlab_bench::runner::{run_grid, RunOptions, RunRecord};
         of the catalogue, for each preset vehicle, on the dry, wet and snow roads at the \
         standard's speed; --quick is a small one.",
     after_help = "Examples:\n  bench --quick\n  bench --controllers none,pid --maneuvers \
-        lane_change,sine_with_dwell --roads dry,snow --jobs 2\n  bench --quick --samples 20 --seed 1\n  bench --grid grid.toml --out \
+        lane_change,sine_with_dwell --roads dry,snow --jobs 2\n  bench --quick --samples 20 --seed 1\n  bench --random 10000 --out sweep/\n  bench --grid grid.toml --out \
         report/ --baseline old/results.json\n\nExit status: 0 report written; 1 a file \
         could not be read or written; 2 usage error; 3 with --baseline, a pass turned into \
-        a fail"
+        a fail (with --random, a scenario panicked, was refused or contradicted itself)"
 )]
 pub struct Cli {
     /// Controllers, comma-separated registry names (none, pid, lqr, mpc).
@@ -68,9 +68,16 @@ pub struct Cli {
     /// report gives pass rates with 95 % intervals. Default: one nominal run per cell.
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub samples: Option<i64>,
-    /// Seed of the samples' draws (default 0, or the grid file's).
+    /// Seed of the samples' draws (default 0, or the grid file's), or of --random's.
     #[arg(long, value_name = "N")]
     pub seed: Option<u64>,
+    /// The random robustness sweep instead of a grid: N whole scenarios drawn at random
+    /// (preset, maneuver, controller, speed 0-60 m/s, friction 0.05-1.5 uniform, split or
+    /// patchy, mirrored or not, sensor seed, model mismatch), each a single run, checked for
+    /// panics, NaN and endings their metrics contradict; writes random.json and report.md.
+    #[arg(long, value_name = "N", allow_negative_numbers = true,
+          conflicts_with_all = ["controllers", "maneuvers", "vehicles", "roads", "speeds", "grid", "quick", "samples", "baseline"])]
+    pub random: Option<i64>,
     /// Output folder.
     #[arg(long, default_value = "report")]
     pub out: PathBuf,
@@ -150,8 +157,85 @@ pub fn grid_of(cli: &Cli) -> Result<Grid, CmdError> {
     Ok(grid)
 }
 
+/// Largest --random.
+pub const MAX_RANDOM: i64 = 1_000_000;
+
+/// `--random N`: the sweep, its records in random.json and its counts in report.md; exit 3
+/// when a run panicked or contradicted itself.
+fn run_random(cli: &Cli, n: i64, log: &mut (dyn Write + Send)) -> Result<(), CmdError> {
+    if !(1..=MAX_RANDOM).contains(&n) {
+        return Err(CmdError {
+            code: 1,
+            message: format!("--random {n}: the number of scenarios must be 1 to {MAX_RANDOM}"),
+        });
+    }
+    let seed = cli.seed.unwrap_or(0);
+    std::fs::create_dir_all(&cli.out)
+        .with_context(|| format!("{}: cannot create the output folder", cli.out.display()))
+        .map_err(failed)?;
+    let started = Instant::now();
+    let log = Mutex::new(log);
+    let every = (n as usize / 100).max(1);
+    let progress = |r: &yawlab_bench::sweep::SweepRecord, done: usize| {
+        if done.is_multiple_of(every) || r.problem.is_some() {
+            let mut log = log.lock().expect("the log");
+            let _ = writeln!(
+                log,
+                "[{done}/{n}] scenario {} {} ({:.0} s){}",
+                r.scenario.index,
+                r.ending,
+                started.elapsed().as_secs_f64(),
+                r.problem
+                    .as_deref()
+                    .map(|p| format!(": {p}"))
+                    .unwrap_or_default()
+            );
+        }
+    };
+    let records = yawlab_bench::sweep::run_sweep(n as u32, seed, cli.jobs, &progress)
+        .map_err(|e| failed(anyhow::anyhow!(e)))?;
+    let wall = started.elapsed().as_secs_f64();
+    let write = |name: &str, text: String| {
+        let path = cli.out.join(name);
+        // Written whole to a temporary name, then renamed: never half a file.
+        let tmp = cli.out.join(format!(".{name}.part"));
+        std::fs::write(&tmp, text)
+            .and_then(|_| std::fs::rename(&tmp, &path))
+            .with_context(|| format!("{}: cannot write", path.display()))
+            .map_err(failed)
+    };
+    write(
+        "random.json",
+        serde_json::to_string_pretty(&records).expect("records serialise"),
+    )?;
+    write(
+        "report.md",
+        yawlab_bench::sweep::markdown(&records, seed, wall),
+    )?;
+    let problems = records.iter().filter(|r| r.problem.is_some()).count();
+    let log = log.into_inner().expect("the log");
+    let _ = writeln!(
+        log,
+        "{} scenarios in {wall:.0} s, {problems} with a problem; report in {}",
+        records.len(),
+        cli.out.display()
+    );
+    if problems > 0 {
+        return Err(CmdError {
+            code: 3,
+            message: format!(
+                "{problems} scenarios panicked, were refused or contradicted themselves"
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// Run the command; progress goes to `log` (a bar on a terminal, a line per run otherwise).
 pub fn run(cli: &Cli, log: &mut (dyn Write + Send)) -> Result<(), CmdError> {
+    if let Some(n) = cli.random {
+        return run_random(cli, n, log);
+    }
     let grid = grid_of(cli)?;
     let baseline = match &cli.baseline {
         Some(path) => Some(Results::read(path).map_err(|e| failed(e.into()))?),

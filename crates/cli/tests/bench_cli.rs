@@ -360,3 +360,38 @@ fn unknown_names_are_usage_errors_with_the_valid_ones() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("snow"), "{}", stderr(&o));
 }
+
+#[test]
+fn the_random_sweep_writes_its_endings_and_refuses_bad_counts() {
+    let out = tmp("random");
+    let o = bench(&[
+        "--random",
+        "12",
+        "--seed",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("12 scenarios in"), "{}", stderr(&o));
+    let text = std::fs::read_to_string(out.join("random.json")).unwrap();
+    let records: Vec<yawlab_bench::sweep::SweepRecord> = serde_json::from_str(&text).unwrap();
+    assert_eq!(records.len(), 12);
+    assert!(records
+        .iter()
+        .all(|r| ["completed", "spun", "left_course", "finished"].contains(&r.ending.as_str())));
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("| ending | runs |"), "{md}");
+    for bad in ["0", "-3"] {
+        let o = bench(&["--random", bad, "--out", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(1), "{bad}: {}", stderr(&o));
+        assert!(stderr(&o).contains("--random"), "{}", stderr(&o));
+    }
+    // Not with a grid's options.
+    let o = bench(&["--random", "3", "--quick"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    // --samples bad: refused naming the key.
+    let o = bench(&["--quick", "--samples", "0", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--samples"), "{}", stderr(&o));
+}

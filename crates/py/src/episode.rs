@@ -113,6 +113,7 @@ impl AgentEpisode {
             mirrored: spec.mirrored,
             duration_s: spec.duration_s,
             body_width_m: Some(p.geometry.body_width_m),
+            road: None,
         };
         options.check().map_err(PyValueError::new_err)?;
         let m: Box<dyn Maneuver> = match (spec.maneuver.as_str(), spec.amplitude_factor) {

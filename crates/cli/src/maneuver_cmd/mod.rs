@@ -113,6 +113,7 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), CmdError> {
         mirrored: cli.mirror,
         duration_s: cli.duration,
         body_width_m: Some(vehicle.params().geometry.body_width_m),
+        road: None,
     };
     options.check().map_err(CmdError::Usage)?;
     let maneuver = yawlab_maneuvers::build(name, &options).ok_or_else(|| {
