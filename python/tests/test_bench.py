@@ -85,6 +85,31 @@ def test_bad_arguments_are_refused(tmp_path):
         yawlab.bench({"x": "nope"}, out=tmp_path)
     with pytest.raises(ValueError, match="callable"):
         yawlab.bench({"x": 3}, out=tmp_path)
+    with pytest.raises(ValueError, match="samples=0"):
+        yawlab.bench({"none": "none"}, quick=True, samples=0, out=tmp_path)
+
+
+def test_a_sampled_grid_from_python_gives_pass_rates(tmp_path):
+    summary = yawlab.bench(
+        {"none": "none", "pid": "pid"},
+        maneuvers=["lane_change"],
+        vehicles=["seed_car"],
+        roads=["wet"],
+        samples=3,
+        seed=2,
+        out=tmp_path,
+    )
+    assert summary["runs"] == 6
+    results = json.loads((tmp_path / "results.json").read_text())
+    assert results["grid"]["samples"] == 3 and results["grid"]["seed"] == 2
+    ids = [r["id"] for r in results["runs"]]
+    assert "pid/lane_change/seed_car/wet/nominal/s2" in ids
+    draws: dict = {}
+    for r in results["runs"]:
+        draws.setdefault(r["id"].split("/", 1)[1], []).append(r["cell"]["draw"])
+    # The passive car and the PID share each sample's draw.
+    assert len(draws) == 3 and all(a == b for a, b in draws.values())
+    assert "## Samples" in (tmp_path / "report.md").read_text()
 
 
 def test_ctrl_c_stops_the_grid(tmp_path):

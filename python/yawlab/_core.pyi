@@ -140,4 +140,6 @@ def bench(
     baseline: Optional[str] = None,
     quick: bool = False,
     control_rate_hz: float = 100.0,
+    samples: Optional[int] = None,
+    seed: int = 0,
 ) -> Dict[str, Any]: ...

@@ -25,6 +25,8 @@ def bench(
     baseline: Optional[Union[str, Path]] = None,
     quick: bool = False,
     control_rate_hz: float = 100.0,
+    samples: Optional[int] = None,
+    seed: int = 0,
 ) -> Dict[str, Any]:
     """Run every controller on every maneuver under each condition and write the report of
     ``cargo run --bin bench`` into ``out``: ``index.html``, ``report.md``, ``results.json``
@@ -42,7 +44,10 @@ def bench(
     (every maneuver, every preset, dry / wet / snow, nominal), or the quick grid's with
     ``quick``. A policy that raises or returns a bad action makes its run an error cell
     with the message; the rest goes on. With ``baseline`` (an earlier ``results.json``) the
-    report lists what got worse first.
+    report lists what got worse first. With ``samples`` (a count) each cell runs that many
+    times, each sample with its own sensor seed, controller model mismatch and plant
+    variation drawn from ``seed`` (as ``bench --samples``); the report gives pass rates with
+    95 % Wilson intervals.
 
     Returns a dict: ``runs``, ``passed``, ``failed``, ``without_criterion``, ``errors``,
     ``wall_s``, ``regressions`` and ``worse`` (None without a baseline), ``folder``.
@@ -61,5 +66,7 @@ def bench(
             baseline=None if baseline is None else str(baseline),
             quick=bool(quick),
             control_rate_hz=float(control_rate_hz),
+            samples=None if samples is None else int(samples),
+            seed=int(seed),
         )
     )

@@ -80,12 +80,13 @@ impl Controller for PyPolicy {
 /// `roads`, `speeds` (lists of names; None: the default grid's, or the quick grid's with
 /// `quick`), writing the report (index.html, report.md, results.json, runs/<id>/trace.csv)
 /// into `out`, on `jobs` threads (0: one per core), compared with `baseline` (a results.json)
-/// if given. Returns a dict: runs, passed, failed, without_criterion, errors, wall_s,
-/// regressions, worse (None without a baseline), folder.
+/// if given; with `samples` each cell runs that many times with its own draws (seed
+/// `seed`; see `bench --samples`). Returns a dict: runs, passed, failed, without_criterion,
+/// errors, wall_s, regressions, worse (None without a baseline), folder.
 #[pyfunction]
 #[pyo3(signature = (controllers, *, maneuvers = None, vehicles = None, roads = None,
     speeds = None, out = "report", jobs = 0, baseline = None, quick = false,
-    control_rate_hz = 100.0))]
+    control_rate_hz = 100.0, samples = None, seed = 0))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn bench<'py>(
     py: Python<'py>,
@@ -99,6 +100,8 @@ pub(crate) fn bench<'py>(
     baseline: Option<PathBuf>,
     quick: bool,
     control_rate_hz: f64,
+    samples: Option<i64>,
+    seed: u64,
 ) -> PyResult<Bound<'py, PyDict>> {
     if !(control_rate_hz.is_finite() && control_rate_hz > 0.0) {
         return Err(PyValueError::new_err(format!(
@@ -146,6 +149,13 @@ pub(crate) fn bench<'py>(
     if let Some(s) = speeds {
         grid.speeds = parse_speeds(&s).map_err(invalid)?;
     }
+    if let Some(n) = samples {
+        grid.samples = Some(
+            yawlab_bench::grid::parse_samples(n)
+                .map_err(|e| PyValueError::new_err(e.replace("samples = ", "samples=")))?,
+        );
+    }
+    grid.seed = seed;
     grid.check_with(&[PYTHON]).map_err(invalid)?;
     let baseline = match baseline {
         Some(path) => Some(Results::read(&path).map_err(|e| YawlabError::new_err(e.to_string()))?),
