@@ -216,7 +216,7 @@ impl Maneuver for SeedRun {
         ))
     }
 
-    fn evaluate(&self, _vehicle: &Vehicle, trace: &Trace, _ending: Ending) -> Report {
+    fn evaluate(&self, _vehicle: &Vehicle, trace: &Trace, ending: Ending) -> Report {
         let (t, x, y, yaw) = (
             trace.time(),
             trace.channel("x_m"),
@@ -280,6 +280,14 @@ impl Maneuver for SeedRun {
                     expected != 0.0 && turn == expected,
                 ));
             }
+        }
+        // A run that spun or left the course did not do what the seed paper's run does,
+        // whichever way it turned (found by the bench's random sweep: the torque split on
+        // mu 0.16 at 51 m/s spun and passed).
+        if matches!(ending, Ending::Spun | Ending::LeftCourse) {
+            metrics.push(Metric::incomplete(
+                "the run ends without a spin, on the course",
+            ));
         }
         Report { metrics }
     }

@@ -41,6 +41,19 @@ fn no_run_of_the_catalogue_contradicts_itself() {
         }
     }
     assert!(checked >= 90, "{checked} runs");
+    // Found by the bench's random sweep: the seed paper's torque split at 51 m/s on mu
+    // 0.16 spins the seed car, and a spin is not a pass.
+    let car = load_vehicle("seed_car").unwrap();
+    let options = ManeuverOptions {
+        speed_kmh: Some(51.1 * 3.6),
+        mu: Some(0.16),
+        ..ManeuverOptions::default()
+    };
+    let m = yawlab_maneuvers::build("seed_torque_split", &options).unwrap();
+    let r = run(&car, &*m, &mut Passive, &RunSettings::default());
+    assert_eq!(r.ending, yawlab_sim::Ending::Spun);
+    assert_eq!(r.report.passed(), Some(false));
+    assert_eq!(r.contradiction(), None);
     // What the check is for: a speed beyond the limit, were it let through, gave a lane
     // change "completed" after no time at all.
     let options = ManeuverOptions {
