@@ -143,3 +143,26 @@ def bench(
     samples: Optional[int] = None,
     seed: int = 0,
 ) -> Dict[str, Any]: ...
+
+def bench_plan(
+    controllers: Dict[str, Any],
+    *,
+    maneuvers: Optional[List[str]] = None,
+    vehicles: Optional[List[str]] = None,
+    roads: Optional[List[str]] = None,
+    speeds: Optional[List[str]] = None,
+    quick: bool = False,
+    samples: Optional[int] = None,
+    seed: int = 0,
+) -> Tuple[str, int]: ...
+def bench_run_cells(grid: str, indices: List[int], out: Optional[str], first_pass: bool) -> str: ...
+def bench_error_cells(grid: str, indices: List[int], message: str) -> str: ...
+def bench_plotted_again(grid: str, outputs: List[str]) -> List[int]: ...
+def bench_report(
+    grid: str,
+    outputs: List[str],
+    out: str,
+    baseline: Optional[str],
+    wall_s: float,
+    jobs: int,
+) -> Dict[str, Any]: ...

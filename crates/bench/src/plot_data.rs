@@ -9,7 +9,7 @@ use yawlab_vehicle::Vehicle;
 pub const MAX_POINTS: usize = 250;
 
 /// The plotted signals of one run (SI units, as in the trace).
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Plot {
     /// Time, s.
     pub time_s: Vec<f64>,

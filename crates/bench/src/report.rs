@@ -24,8 +24,12 @@ pub fn write(
         ("index.html", crate::html::page(results, changes)),
     ];
     for (name, text) in files {
+        // Written whole under a temporary name, then renamed: an interrupted run never
+        // leaves half a file under the real name.
         let path = folder.join(name);
-        std::fs::write(&path, text)
+        let part = folder.join(format!(".{name}.part"));
+        std::fs::write(&part, text)
+            .and_then(|()| std::fs::rename(&part, &path))
             .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
     }
     Ok(comparison)

@@ -142,6 +142,56 @@ pub fn run_grid(
     run_grid_with(grid, options, &registry_controller, progress)
 }
 
+/// The vehicles of a grid, each loaded once (a broken file is each of its cells' error).
+pub type Vehicles = HashMap<String, Result<Arc<GridVehicle>, String>>;
+
+/// Load the vehicles of `grid`.
+pub fn load_vehicles(grid: &Grid) -> Vehicles {
+    grid.vehicles
+        .iter()
+        .map(|v| (v.clone(), GridVehicle::load(v).map(Arc::new)))
+        .collect()
+}
+
+/// One cell of `grid` as a pass of the grid runs it: the whole run with its trace written
+/// into `folder` and its plots kept; except a sample of a sampled grid on the first pass
+/// (`first_pass`), which keeps its summary only (its trace and plots are made on the
+/// second pass, [`plotted_again`], if it is its cell's worst or median sample). Every
+/// executor runs cells through this, so their records are the same.
+pub fn run_pass(
+    grid: &Grid,
+    cell: &Cell,
+    vehicles: &Vehicles,
+    factory: &ControllerFactory,
+    folder: Option<&Path>,
+    first_pass: bool,
+) -> RunRecord {
+    let vehicle = &vehicles[&cell.vehicle];
+    if grid.samples.is_some() && first_pass {
+        let mut r = run_cell(cell, vehicle, factory, None);
+        r.plot = None;
+        r
+    } else {
+        run_cell(cell, vehicle, factory, folder)
+    }
+}
+
+/// The cells (indices into `records`, the first pass's records in the grid's order) to run
+/// again for their traces and plots: each cell's worst and median sample in a sampled grid
+/// (a run is a pure function of its cell); none in a nominal one.
+pub fn plotted_again(grid: &Grid, records: &[RunRecord]) -> Vec<usize> {
+    if grid.samples.is_none() {
+        return Vec::new();
+    }
+    let ids: std::collections::HashSet<String> = crate::stats::by_cell(records)
+        .iter()
+        .flat_map(|s| [s.worst.id.clone(), s.median.id.clone()])
+        .collect();
+    (0..records.len())
+        .filter(|i| ids.contains(&records[*i].id) && records[*i].summary().is_some())
+        .collect()
+}
+
 /// [`run_grid`] with controllers built by `factory`.
 pub fn run_grid_with(
     grid: &Grid,
@@ -153,16 +203,11 @@ pub fn run_grid_with(
         .num_threads(options.jobs)
         .build()
         .map_err(|e| format!("cannot start {} threads: {e}", options.jobs))?;
-    // Each vehicle loaded once (a broken file is each of its cells' error).
-    let vehicles: HashMap<String, Result<Arc<GridVehicle>, String>> = grid
-        .vehicles
-        .iter()
-        .map(|v| (v.clone(), GridVehicle::load(v).map(Arc::new)))
-        .collect();
+    let vehicles = load_vehicles(grid);
     let cells = grid.cells();
-    let sampled = grid.samples.is_some();
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let records = pool.install(|| {
+    let folder = options.folder.as_deref();
+    let mut records = pool.install(|| {
         cells
             .par_iter()
             .map(|cell| {
@@ -179,19 +224,8 @@ pub fn run_grid_with(
                         },
                         plot: None,
                     }
-                } else if sampled {
-                    // A sample keeps its summary only: its trace and plots are made again
-                    // below if it is its cell's worst or median one.
-                    let mut r = run_cell(cell, &vehicles[&cell.vehicle], factory, None);
-                    r.plot = None;
-                    r
                 } else {
-                    run_cell(
-                        cell,
-                        &vehicles[&cell.vehicle],
-                        factory,
-                        options.folder.as_deref(),
-                    )
+                    run_pass(grid, cell, &vehicles, factory, folder, true)
                 };
                 let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 progress(&record, n);
@@ -199,37 +233,20 @@ pub fn run_grid_with(
             })
             .collect::<Vec<RunRecord>>()
     });
-    let mut records = records;
-    if sampled {
-        // The worst and the median sample of each cell run again (a run is a pure function
-        // of its cell) for their traces and plots.
-        let shown: Vec<usize> = {
-            let ids: std::collections::HashSet<String> = crate::stats::by_cell(&records)
-                .iter()
-                .flat_map(|s| [s.worst.id.clone(), s.median.id.clone()])
-                .collect();
-            (0..records.len())
-                .filter(|i| ids.contains(&records[*i].id) && records[*i].summary().is_some())
-                .collect()
-        };
-        let again: Vec<(usize, RunRecord)> = pool.install(|| {
-            shown
-                .par_iter()
-                .map(|&i| {
-                    let cell = &cells[i];
-                    let r = run_cell(
-                        cell,
-                        &vehicles[&cell.vehicle],
-                        factory,
-                        options.folder.as_deref(),
-                    );
-                    (i, r)
-                })
-                .collect()
-        });
-        for (i, r) in again {
-            records[i].plot = r.plot;
-        }
+    let again = plotted_again(grid, &records);
+    let plots: Vec<(usize, RunRecord)> = pool.install(|| {
+        again
+            .par_iter()
+            .map(|&i| {
+                (
+                    i,
+                    run_pass(grid, &cells[i], &vehicles, factory, folder, false),
+                )
+            })
+            .collect()
+    });
+    for (i, r) in plots {
+        records[i].plot = r.plot;
     }
     Ok(records)
 }

@@ -27,6 +27,9 @@ use yawlab_vehicle::Vehicle;
 use crate::agent::AgentIo;
 use crate::errors::YawlabError;
 
+/// The Python policies of a grid, by label.
+pub(crate) type Policies = HashMap<String, Arc<Py<PyAny>>>;
+
 /// The grid's kind of a Python policy.
 const PYTHON: &str = "python";
 
@@ -75,6 +78,69 @@ impl Controller for PyPolicy {
     }
 }
 
+/// The grid of `bench`'s arguments, and its Python policies by label.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn grid_of(
+    controllers: &Bound<'_, PyDict>,
+    maneuvers: Option<Vec<String>>,
+    vehicles: Option<Vec<String>>,
+    roads: Option<Vec<String>>,
+    speeds: Option<Vec<String>>,
+    quick: bool,
+    samples: Option<i64>,
+    seed: u64,
+) -> PyResult<(Grid, Policies)> {
+    let mut grid = if quick { Grid::quick() } else { Grid::full() };
+    let mut policies: HashMap<String, Arc<Py<PyAny>>> = HashMap::new();
+    grid.controllers.clear();
+    for (label, value) in controllers.iter() {
+        let label: String = label
+            .extract()
+            .map_err(|_| PyValueError::new_err("controllers: the labels must be str"))?;
+        if value.is_instance_of::<PyString>() {
+            grid.controllers.push(ControllerEntry {
+                label,
+                kind: value.extract()?,
+                config: None,
+            });
+        } else if value.is_callable() {
+            policies.insert(label.clone(), Arc::new(value.clone().unbind()));
+            grid.controllers.push(ControllerEntry {
+                label,
+                kind: PYTHON.into(),
+                config: None,
+            });
+        } else {
+            return Err(PyValueError::new_err(format!(
+                "controllers[{label:?}]: a registry controller's name or a callable policy, not {}",
+                value.get_type().name()?
+            )));
+        }
+    }
+    let invalid = |e: yawlab_bench::grid::GridError| PyValueError::new_err(e.to_string());
+    if let Some(m) = maneuvers {
+        grid.maneuvers = m;
+    }
+    if let Some(v) = vehicles {
+        grid.vehicles = v;
+    }
+    if let Some(r) = roads {
+        grid.roads = parse_roads(&r).map_err(invalid)?;
+    }
+    if let Some(s) = speeds {
+        grid.speeds = parse_speeds(&s).map_err(invalid)?;
+    }
+    if let Some(n) = samples {
+        grid.samples = Some(
+            yawlab_bench::grid::parse_samples(n)
+                .map_err(|e| PyValueError::new_err(e.replace("samples = ", "samples=")))?,
+        );
+    }
+    grid.seed = seed;
+    grid.check_with(&[PYTHON]).map_err(invalid)?;
+    Ok((grid, policies))
+}
+
 /// Run a benchmark grid with `controllers` (a dict: label -> a registry controller's name,
 /// or a Python policy, a callable observation -> action) on `maneuvers`, `vehicles`,
 /// `roads`, `speeds` (lists of names; None: the default grid's, or the quick grid's with
@@ -108,55 +174,17 @@ pub(crate) fn bench<'py>(
             "control_rate_hz must be a finite number > 0, not {control_rate_hz}"
         )));
     }
-    let mut grid = if quick { Grid::quick() } else { Grid::full() };
-    let mut policies: HashMap<String, Arc<Py<PyAny>>> = HashMap::new();
-    grid.controllers.clear();
-    for (label, value) in controllers.iter() {
-        let label: String = label
-            .extract()
-            .map_err(|_| PyValueError::new_err("controllers: the labels must be str"))?;
-        if value.is_instance_of::<PyString>() {
-            grid.controllers.push(ControllerEntry {
-                label,
-                kind: value.extract()?,
-                config: None,
-            });
-        } else if value.is_callable() {
-            policies.insert(label.clone(), Arc::new(value.clone().unbind()));
-            grid.controllers.push(ControllerEntry {
-                label,
-                kind: PYTHON.into(),
-                config: None,
-            });
-        } else {
-            return Err(PyValueError::new_err(format!(
-                "controllers[{label:?}]: a registry controller's name or a callable policy, not {}",
-                value.get_type().name()?
-            )));
-        }
-    }
+    let (grid, policies) = grid_of(
+        controllers,
+        maneuvers,
+        vehicles,
+        roads,
+        speeds,
+        quick,
+        samples,
+        seed,
+    )?;
     let out = PathBuf::from(out);
-    let invalid = |e: yawlab_bench::grid::GridError| PyValueError::new_err(e.to_string());
-    if let Some(m) = maneuvers {
-        grid.maneuvers = m;
-    }
-    if let Some(v) = vehicles {
-        grid.vehicles = v;
-    }
-    if let Some(r) = roads {
-        grid.roads = parse_roads(&r).map_err(invalid)?;
-    }
-    if let Some(s) = speeds {
-        grid.speeds = parse_speeds(&s).map_err(invalid)?;
-    }
-    if let Some(n) = samples {
-        grid.samples = Some(
-            yawlab_bench::grid::parse_samples(n)
-                .map_err(|e| PyValueError::new_err(e.replace("samples = ", "samples=")))?,
-        );
-    }
-    grid.seed = seed;
-    grid.check_with(&[PYTHON]).map_err(invalid)?;
     let baseline = match baseline {
         Some(path) => Some(Results::read(&path).map_err(|e| YawlabError::new_err(e.to_string()))?),
         None => None,
@@ -216,9 +244,19 @@ pub(crate) fn bench<'py>(
         .map_err(|_| YawlabError::new_err("the benchmark's thread panicked"))?
         .map_err(YawlabError::new_err)?;
     let results = Results::new(grid, records, started.elapsed().as_secs_f64(), jobs);
-    let comparison = yawlab_bench::report::write(&out, &results, baseline.as_ref())
-        .map_err(YawlabError::new_err)?;
-    let count = |v: Verdict| count(&results, v);
+    report_dict(py, &out, &results, baseline.as_ref())
+}
+
+/// Write the report of `results` into `out` and return `bench`'s dict.
+pub(crate) fn report_dict<'py>(
+    py: Python<'py>,
+    out: &std::path::Path,
+    results: &Results,
+    baseline: Option<&Results>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let comparison =
+        yawlab_bench::report::write(out, results, baseline).map_err(YawlabError::new_err)?;
+    let count = |v: Verdict| count(results, v);
     let d = PyDict::new(py);
     d.set_item("runs", results.runs.len())?;
     d.set_item("passed", count(Verdict::Pass))?;

@@ -5,6 +5,7 @@
 mod agent;
 mod batch;
 mod bench;
+mod bench_cells;
 mod episode;
 mod errors;
 mod run;
@@ -23,6 +24,11 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<batch::EpisodeBatch>()?;
     m.add_function(wrap_pyfunction!(run::run_maneuver, m)?)?;
     m.add_function(wrap_pyfunction!(bench::bench, m)?)?;
+    m.add_function(wrap_pyfunction!(bench_cells::bench_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(bench_cells::bench_run_cells, m)?)?;
+    m.add_function(wrap_pyfunction!(bench_cells::bench_error_cells, m)?)?;
+    m.add_function(wrap_pyfunction!(bench_cells::bench_plotted_again, m)?)?;
+    m.add_function(wrap_pyfunction!(bench_cells::bench_report, m)?)?;
     m.add("OBSERVATION", episode::OBSERVATION.to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
