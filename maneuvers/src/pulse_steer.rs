@@ -84,7 +84,7 @@ pub struct PulseSteer {
 }
 
 /// One point of a measured frequency response.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FrequencyPoint {
     /// Frequency, Hz.
     pub frequency_hz: f64,
