@@ -150,11 +150,7 @@ pub fn page(results: &Results, changes: Option<&[Change]>) -> String {
             results.grid.seed
         );
         for s in &stats {
-            let interval = if s.judged > 0 {
-                format!("{:.0}-{:.0} %", 100.0 * s.interval.0, 100.0 * s.interval.1)
-            } else {
-                "-".into()
-            };
+            let interval = s.interval_text();
             let _ = write!(
                 h,
                 "<tr><td>{}</td><td class=\"num\">{} of {}</td><td>{}</td><td><a href=\"#{}\">{}</a></td><td><a href=\"#{}\">{}</a></td></tr>",

@@ -124,11 +124,7 @@ fn samples_section(md: &mut String, results: &Results) {
         "| cell | passed | 95 % interval | worst sample | median sample |\n|---|---|---|---|---|"
     );
     for s in &stats {
-        let interval = if s.judged > 0 {
-            format!("{:.0}-{:.0} %", 100.0 * s.interval.0, 100.0 * s.interval.1)
-        } else {
-            "-".into()
-        };
+        let interval = s.interval_text();
         let _ = writeln!(
             md,
             "| {} | {} of {} | {interval} | {} | {} |",

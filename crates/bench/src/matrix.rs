@@ -98,13 +98,7 @@ impl<'a> MatrixCell<'a> {
                 if s.judged == 0 {
                     return format!("ran x{}", runs.len());
                 }
-                format!(
-                    "{}/{} pass ({:.0}-{:.0} %)",
-                    s.passed,
-                    s.judged,
-                    100.0 * s.interval.0,
-                    100.0 * s.interval.1
-                )
+                format!("{}/{} pass ({})", s.passed, s.judged, s.interval_text())
             }
         }
     }

@@ -251,6 +251,15 @@ pub fn run_grid_with(
     Ok(records)
 }
 
+/// The message of a caught panic (a `String` or `&str` payload), or "(no message)".
+pub fn panic_message(panic: &(dyn std::any::Any + Send)) -> String {
+    panic
+        .downcast_ref::<String>()
+        .cloned()
+        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_else(|| "(no message)".into())
+}
+
 /// One cell: built, run, its trace written; an error or a panic is its record's message.
 pub fn run_cell(
     cell: &Cell,
@@ -270,19 +279,12 @@ pub fn run_cell(
             Some(Arc::new(plot)),
         ),
         Ok(Err(message)) => (Outcome::Error { message }, None),
-        Err(panic) => {
-            let text = panic
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_else(|| "(no message)".into());
-            (
-                Outcome::Error {
-                    message: format!("the run panicked: {text}"),
-                },
-                None,
-            )
-        }
+        Err(panic) => (
+            Outcome::Error {
+                message: format!("the run panicked: {}", panic_message(&*panic)),
+            },
+            None,
+        ),
     };
     RunRecord {
         id,

@@ -119,6 +119,19 @@ impl<'a> SampleStats<'a> {
         }
     }
 
+    /// The 95 % interval in words, `lo-hi %` (`-` when nothing was judged).
+    pub fn interval_text(&self) -> String {
+        if self.judged > 0 {
+            format!(
+                "{:.0}-{:.0} %",
+                100.0 * self.interval.0,
+                100.0 * self.interval.1
+            )
+        } else {
+            "-".into()
+        }
+    }
+
     /// The pass rate, passed / judged (`None` when nothing was judged).
     pub fn pass_rate(&self) -> Option<f64> {
         (self.judged > 0).then(|| self.passed as f64 / self.judged as f64)

@@ -22,7 +22,7 @@ use yawlab_maneuvers::ManeuverOptions;
 use yawlab_sim::{RunSettings, SensorModel};
 use yawlab_vehicle::{Friction, FrictionPatch, Road};
 
-use crate::runner::GridVehicle;
+use crate::runner::{panic_message, GridVehicle};
 use crate::summary::{ending_name, run_full};
 use crate::variation::{Draw, Variation};
 
@@ -204,14 +204,7 @@ fn run_scenario(s: &Scenario, vehicles: &BTreeMap<String, GridVehicle>) -> Sweep
     match attempt {
         Ok(Ok(r)) => r,
         Ok(Err(reason)) => record("refused", None, 0.0, Some(reason)),
-        Err(panic) => {
-            let text = panic
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_else(|| "(no message)".into());
-            record("panicked", None, 0.0, Some(text))
-        }
+        Err(panic) => record("panicked", None, 0.0, Some(panic_message(&*panic))),
     }
 }
 
