@@ -135,6 +135,8 @@ pub fn page(results: &Results, changes: Option<&[Change]>) -> String {
         );
     }
     h.push_str("</table>");
+    // Plots numbered through the page (their clip paths' ids).
+    let mut plot_id = 0;
     // A sampled grid shows each cell's worst and median sample (the others are in
     // report.md and results.json), so the page stays quick to open whatever the number of
     // samples.
@@ -165,14 +167,13 @@ pub fn page(results: &Results, changes: Option<&[Change]>) -> String {
             );
         }
         h.push_str("</table>");
+        distributions(&mut h, &stats, &mut plot_id);
         stats
             .iter()
             .flat_map(|s| [s.worst.id.as_str(), s.median.id.as_str()])
             .collect()
     });
     h.push_str("<h2>Runs</h2>");
-    // Plots numbered through the page (their clip paths' ids).
-    let mut plot_id = 0;
     for r in runs {
         if shown.as_ref().is_none_or(|s| s.contains(r.id.as_str())) {
             run_section(&mut h, r, &mut plot_id);
@@ -180,6 +181,48 @@ pub fn page(results: &Results, changes: Option<&[Change]>) -> String {
     }
     h.push_str("</body></html>\n");
     h
+}
+
+/// Per cell of a sampled grid, the distribution of each criterion that varies over its
+/// samples: its values sorted against the share of samples at or below them (the
+/// empirical quantile function, the ECDF turned on its side), with the criterion's limit.
+fn distributions(h: &mut String, stats: &[crate::stats::SampleStats], plot_id: &mut usize) {
+    h.push_str(
+        "<h3>Distributions</h3><p class=\"note\">Each criterion that varies over a cell's \
+         samples: its values in ascending order against the share of samples (the empirical \
+         distribution turned on its side), the criterion's limit as a line.</p>",
+    );
+    for s in stats.iter().filter(|s| s.runs.len() > 1) {
+        let varying: Vec<_> = s
+            .criteria
+            .iter()
+            .filter(|c| c.values.first() != c.values.last())
+            .collect();
+        if varying.is_empty() {
+            continue;
+        }
+        let _ = write!(
+            h,
+            "<p>{}</p><div class=\"plots\">",
+            escape(&s.worst.cell.group_id())
+        );
+        for c in varying {
+            let n = c.values.len() as f64;
+            let share: Vec<f64> = (1..=c.values.len()).map(|i| 100.0 * i as f64 / n).collect();
+            let mut p = Plot::new(
+                &c.name,
+                "share of samples (%)",
+                &format!("value ({})", c.unit),
+            )
+            .line("samples", &share, c.values.clone());
+            if let Some(limit) = c.limit {
+                p = p.limit(limit, &c.criterion);
+            }
+            h.push_str(&p.to_svg(*plot_id));
+            *plot_id += 1;
+        }
+        h.push_str("</div>");
+    }
 }
 
 /// The element id of a run's section (ids are plain names joined by `/`, see

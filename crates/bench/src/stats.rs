@@ -51,6 +51,10 @@ pub struct CriterionStats {
     /// The worst value: the highest where the criterion wants it low, the lowest where it
     /// wants it high, the largest magnitude for `|value|` criteria.
     pub worst: f64,
+    /// Its values over the samples, ascending.
+    pub values: Vec<f64>,
+    /// The limit its criterion names (the first number after the comparison), if any.
+    pub limit: Option<f64>,
     /// Samples that met it.
     pub passes: usize,
     /// Samples that report it.
@@ -182,14 +186,30 @@ fn criteria(runs: &[&RunRecord]) -> Vec<CriterionStats> {
             Some(CriterionStats {
                 name: m.name.clone(),
                 unit: m.unit.clone(),
+                limit: criterion_limit(&criterion),
                 criterion,
                 median,
                 worst,
+                values,
                 passes: found.iter().filter(|(_, p)| *p).count(),
                 n,
             })
         })
         .collect()
+}
+
+/// The number a criterion compares with: the first number after its comparison (`<= 35 %
+/// ...` -> 35, `|value| <= 8 deg` -> 8, `>= 1.83 m` -> 1.83), or a leading number (`0 (no
+/// cone ...)` -> 0); `None` when it names none.
+pub fn criterion_limit(criterion: &str) -> Option<f64> {
+    let c = criterion.trim_start();
+    let c = c.strip_prefix("|value|").map_or(c, str::trim_start);
+    let c = c.trim_start_matches(['<', '>', '=', ' ']);
+    let number: String = c
+        .chars()
+        .take_while(|ch| ch.is_ascii_digit() || ".-+e".contains(*ch))
+        .collect();
+    number.parse().ok()
 }
 
 /// The records grouped by cell ([`crate::grid::Cell::group_id`]), in the grid's order.
@@ -232,5 +252,20 @@ mod tests {
         // It narrows as n grows, around the same rate.
         let (a, b) = wilson_interval(80, 100);
         assert!(a > 0.49 && b < 0.94 && a < 0.8 && b > 0.8);
+    }
+
+    #[test]
+    fn limits_come_from_the_criterion() {
+        assert_eq!(criterion_limit("<= 35 % in every run"), Some(35.0));
+        assert_eq!(
+            criterion_limit("|value| <= 8 deg (yawlab's limit)"),
+            Some(8.0)
+        );
+        assert_eq!(criterion_limit(">= 1.83 m (amplitude >= 5 A)"), Some(1.83));
+        assert_eq!(
+            criterion_limit("0 (no cone under the car's outline)"),
+            Some(0.0)
+        );
+        assert_eq!(criterion_limit("BOS, reversal and COS found"), None);
     }
 }

@@ -120,8 +120,12 @@ fn a_sampled_grid_gives_pass_rates_and_the_same_results_whatever_the_jobs() {
     assert!(md.contains("## Samples"), "{md}");
     assert!(md.contains("3 samples per cell, drawn with seed 5"), "{md}");
     assert!(md.contains(" pass ("), "pass rates in the matrix\n{md}");
-    // One matrix cell per cell of the grid, linked to its worst sample's plotted section.
+    // One matrix cell per cell of the grid, linked to its worst sample's plotted section;
+    // the criteria's distributions over the samples plotted against their limits.
     check_html(&one, 8);
+    let html = std::fs::read_to_string(one.join("index.html")).unwrap();
+    assert!(html.contains("<h3>Distributions</h3>"));
+    assert!(html.contains("share of samples (%)"), "a distribution plot");
     // Against itself: no change. Against a doctored baseline in which a cell that failed
     // every sample passed them all: its pass rate (0 of 3) is below the baseline's interval
     // (3 of 3: 44-100 %), a regression, exit 3.
