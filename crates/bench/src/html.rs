@@ -38,6 +38,7 @@ pub fn page(results: &Results, changes: Option<&[Change]>) -> String {
     let mut h = String::new();
     let runs = &results.runs;
     let count = |v: Verdict| count(results, v);
+    let pages = Pages::of(results);
     h.push_str("<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta charset=\"utf-8\"/><title>yawlab controller benchmark</title>");
     let _ = write!(h, "<style>{STYLE}</style></head><body>");
     let _ = write!(
@@ -66,10 +67,9 @@ pub fn page(results: &Results, changes: Option<&[Change]>) -> String {
             for c in changes {
                 let _ = write!(
                     h,
-                    "<tr><td>{:?}</td><td><a href=\"#{}\">{}</a></td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                    "<tr><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
                     c.kind,
-                    anchor(&c.run),
-                    escape(&c.run),
+                    link(&pages, &c.run),
                     escape(&c.what),
                     escape(&c.before),
                     escape(&c.now)
@@ -102,9 +102,9 @@ pub fn page(results: &Results, changes: Option<&[Change]>) -> String {
                     Some(r) => {
                         let _ = write!(
                             h,
-                            "<td class=\"{}\"><a href=\"#{}\">{}</a></td>",
+                            "<td class=\"{}\"><a href=\"{}\">{}</a></td>",
                             cell.class(),
-                            anchor(&r.id),
+                            escape(&pages.href(&r.id).unwrap_or_default()),
                             escape(&cell.text())
                         );
                     }
@@ -137,46 +137,12 @@ pub fn page(results: &Results, changes: Option<&[Change]>) -> String {
     h.push_str("</table>");
     // Plots numbered through the page (their clip paths' ids).
     let mut plot_id = 0;
-    // A sampled grid shows each cell's worst and median sample (the others are in
-    // report.md and results.json), so the page stays quick to open whatever the number of
-    // samples.
-    let shown: Option<std::collections::HashSet<&str>> = results.grid.samples.map(|n| {
-        let stats = crate::stats::by_cell(runs);
-        let _ = write!(
-            h,
-            "<h2>Samples</h2><p class=\"note\">{n} samples per cell (seed {}): the pass rate \
-             with its 95 % Wilson interval, and each cell's worst and median sample, whose \
-             runs follow. Every sample's metrics and draw are in report.md and \
-             results.json.</p><table><tr><th>cell</th><th>passed</th><th>95 % interval</th>\
-             <th>worst sample</th><th>median sample</th></tr>",
-            results.grid.seed
-        );
-        for s in &stats {
-            let interval = s.interval_text();
-            let _ = write!(
-                h,
-                "<tr><td>{}</td><td class=\"num\">{} of {}</td><td>{}</td><td><a href=\"#{}\">{}</a></td><td><a href=\"#{}\">{}</a></td></tr>",
-                escape(&s.worst.cell.group_id()),
-                s.passed,
-                s.judged,
-                interval,
-                anchor(&s.worst.id),
-                escape(&s.worst.id),
-                anchor(&s.median.id),
-                escape(&s.median.id)
-            );
-        }
-        h.push_str("</table>");
-        distributions(&mut h, &stats, &mut plot_id);
-        stats
-            .iter()
-            .flat_map(|s| [s.worst.id.as_str(), s.median.id.as_str()])
-            .collect()
-    });
-    h.push_str("<h2>Runs</h2>");
-    for r in runs {
-        if shown.as_ref().is_none_or(|s| s.contains(r.id.as_str())) {
-            run_section(&mut h, r, &mut plot_id);
+    if results.grid.samples.is_some() {
+        samples(&mut h, results, &pages, &mut plot_id);
+    } else {
+        h.push_str("<h2>Runs</h2>");
+        for r in runs {
+            run_section(&mut h, r, false, &mut plot_id);
         }
     }
     h.push_str("</body></html>\n");
@@ -225,13 +191,118 @@ fn distributions(h: &mut String, stats: &[crate::stats::SampleStats], plot_id: &
     }
 }
 
+/// Where each run's section is: on this page for a grid of single runs; for a sampled
+/// grid, each cell's worst and median sample on a page of its own,
+/// `runs/<id>/index.html` (see [`run_pages`]), so that `index.html` stays quick to open
+/// whatever the number of samples. The other samples have no section (their metrics and
+/// draws are in report.md and results.json).
+struct Pages<'a> {
+    /// The runs with a page of their own (`None`: every run is on this page).
+    own: Option<std::collections::HashSet<&'a str>>,
+}
+
+impl<'a> Pages<'a> {
+    fn of(results: &'a Results) -> Self {
+        Self {
+            own: results.grid.samples.map(|_| {
+                crate::stats::by_cell(&results.runs)
+                    .iter()
+                    .flat_map(|s| [s.worst.id.as_str(), s.median.id.as_str()])
+                    .collect()
+            }),
+        }
+    }
+
+    /// The link to run `id`'s section, if it has one.
+    fn href(&self, id: &str) -> Option<String> {
+        match &self.own {
+            None => Some(format!("#{}", anchor(id))),
+            Some(own) => own.contains(id).then(|| format!("runs/{id}/index.html")),
+        }
+    }
+}
+
+/// Run `id`, linked to its section if it has one.
+fn link(pages: &Pages, id: &str) -> String {
+    match pages.href(id) {
+        Some(href) => format!("<a href=\"{}\">{}</a>", escape(&href), escape(id)),
+        None => escape(id),
+    }
+}
+
+/// A sampled grid's part of the page: per cell the pass rate with its interval and links
+/// to the worst and median samples' pages, then the criteria's distributions.
+fn samples(h: &mut String, results: &Results, pages: &Pages, plot_id: &mut usize) {
+    let stats = crate::stats::by_cell(&results.runs);
+    let _ = write!(
+        h,
+        "<h2>Samples</h2><p class=\"note\">{} samples per cell (seed {}): the pass rate \
+         with its 95 % Wilson interval, and each cell's worst and median sample, each with a \
+         page of its metrics and plots. Every sample's metrics and draw are in report.md and \
+         results.json.</p><table><tr><th>cell</th><th>passed</th><th>95 % interval</th>\
+         <th>worst sample</th><th>median sample</th></tr>",
+        results.grid.samples.unwrap_or(1),
+        results.grid.seed
+    );
+    for s in &stats {
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td class=\"num\">{} of {}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            escape(&s.worst.cell.group_id()),
+            s.passed,
+            s.judged,
+            s.interval_text(),
+            link(pages, &s.worst.id),
+            link(pages, &s.median.id)
+        );
+    }
+    h.push_str("</table>");
+    distributions(h, &stats, plot_id);
+}
+
+/// The pages of a sampled grid's worst and median samples: (run id, page), each to be
+/// written as `runs/<id>/index.html` beside the run's `trace.csv`. None for a grid of
+/// single runs, whose sections are all in `index.html`.
+pub fn run_pages(results: &Results) -> Vec<(String, String)> {
+    let pages = Pages::of(results);
+    let Some(own) = &pages.own else {
+        return Vec::new();
+    };
+    let depth = |id: &str| "../".repeat(1 + id.split('/').count());
+    results
+        .runs
+        .iter()
+        .filter(|r| own.contains(r.id.as_str()))
+        .map(|r| {
+            let mut h = String::new();
+            let _ = write!(
+                h,
+                "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\"><head><meta charset=\"utf-8\"/><title>{}</title><style>{STYLE}</style></head><body><p><a href=\"{}index.html\">yawlab controller benchmark</a></p>",
+                escape(&r.id),
+                depth(&r.id)
+            );
+            let mut plot_id = 0;
+            run_section(&mut h, r, true, &mut plot_id);
+            h.push_str("</body></html>\n");
+            (r.id.clone(), h)
+        })
+        .collect()
+}
+
 /// The element id of a run's section (ids are plain names joined by `/`, see
 /// [`crate::grid::Grid::check`]; anything else is escaped).
 pub fn anchor(id: &str) -> String {
     escape(&format!("run-{}", id.replace(['/', ' '], "-")))
 }
 
-fn run_section(h: &mut String, r: &RunRecord, plot_id: &mut usize) {
+/// A run's section: its verdict, ending, controller cost, metrics and plots, linked to its
+/// trace (`runs/<id>/trace.csv` from `index.html`; beside the run's own page).
+fn run_section(h: &mut String, r: &RunRecord, own_page: bool, plot_id: &mut usize) {
+    let trace = if own_page {
+        "trace.csv".to_string()
+    } else {
+        format!("runs/{}/trace.csv", r.id)
+    };
     let v = Verdict::of(r);
     let _ = write!(
         h,
@@ -252,12 +323,12 @@ fn run_section(h: &mut String, r: &RunRecord, plot_id: &mut usize) {
     };
     let _ = write!(
         h,
-        "<p><b class=\"{}\">{}</b>, ended: {}. {}. <a href=\"runs/{}/trace.csv\">trace.csv</a></p>",
+        "<p><b class=\"{}\">{}</b>, ended: {}. {}. <a href=\"{}\">trace.csv</a></p>",
         v.class(),
         v.word(),
         escape(&summary.ending.replace('_', " ")),
         escape(&summary.maneuver.description),
-        escape(&r.id)
+        escape(&trace)
     );
     // The controller's cost.
     let t = &summary.timing;

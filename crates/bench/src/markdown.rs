@@ -113,8 +113,8 @@ fn samples_section(md: &mut String, results: &Results) {
     let _ = writeln!(
         md,
         "## Samples\n\n{n} samples per cell, drawn with seed {} (uniform over: {ranges}). \
-         Pass rate with its 95 % Wilson interval; the worst and the median sample (plotted in \
-         index.html); per criterion that every sample reports, its median and its worst value \
+         Pass rate with its 95 % Wilson interval; the worst and the median sample (plotted on \
+         their own pages, runs/<id>/index.html); per criterion that every sample reports, its median and its worst value \
          over the samples.\n",
         results.grid.seed
     );

@@ -120,12 +120,20 @@ fn a_sampled_grid_gives_pass_rates_and_the_same_results_whatever_the_jobs() {
     assert!(md.contains("## Samples"), "{md}");
     assert!(md.contains("3 samples per cell, drawn with seed 5"), "{md}");
     assert!(md.contains(" pass ("), "pass rates in the matrix\n{md}");
-    // One matrix cell per cell of the grid, linked to its worst sample's plotted section;
-    // the criteria's distributions over the samples plotted against their limits.
+    // One matrix cell per cell of the grid, linked to its worst sample's page; the
+    // criteria's distributions over the samples plotted against their limits, and no run
+    // plotted on the page itself (it stays small whatever the number of samples).
     check_html(&one, 8);
     let html = std::fs::read_to_string(one.join("index.html")).unwrap();
     assert!(html.contains("<h3>Distributions</h3>"));
     assert!(html.contains("share of samples (%)"), "a distribution plot");
+    assert!(!html.contains("<section class=\"run\""));
+    let pages = a
+        .runs
+        .iter()
+        .filter(|r| one.join("runs").join(&r.id).join("index.html").exists())
+        .count();
+    assert_eq!(pages, traces, "a page beside each trace");
     // Against itself: no change. Against a doctored baseline in which a cell that failed
     // every sample passed them all: its pass rate (0 of 3) is below the baseline's interval
     // (3 of 3: 44-100 %), a regression, exit 3.
@@ -190,17 +198,22 @@ fn a_sampled_grid_gives_pass_rates_and_the_same_results_whatever_the_jobs() {
 }
 
 /// `index.html` parses as XML; its matrix has a coloured, linked cell per run, each link
-/// leads to that run's section, and each section has its plots as SVG elements.
+/// leads to that run's section (on the page, or for a sampled grid on the run's own page,
+/// `runs/<id>/index.html`, well-formed too), and each section has its plots as SVG
+/// elements.
 fn check_html(dir: &Path, matrix_cells: usize) {
+    fn parse(text: &str) -> roxmltree::Document<'_> {
+        roxmltree::Document::parse_with_options(
+            text,
+            roxmltree::ParsingOptions {
+                allow_dtd: true,
+                ..roxmltree::ParsingOptions::default()
+            },
+        )
+        .expect("the page is well-formed")
+    }
     let text = std::fs::read_to_string(dir.join("index.html")).unwrap();
-    let doc = roxmltree::Document::parse_with_options(
-        &text,
-        roxmltree::ParsingOptions {
-            allow_dtd: true,
-            ..roxmltree::ParsingOptions::default()
-        },
-    )
-    .expect("index.html is well-formed");
+    let doc = parse(&text);
     let cells: Vec<roxmltree::Node> = doc
         .descendants()
         .filter(|n| n.has_tag_name("td") && n.attribute("class").is_some())
@@ -210,18 +223,7 @@ fn check_html(dir: &Path, matrix_cells: usize) {
         })
         .collect();
     assert_eq!(cells.len(), matrix_cells);
-    for cell in &cells {
-        let class = cell.attribute("class").unwrap();
-        assert!(
-            ["pass", "fail", "error", "info", "mixed"].contains(&class),
-            "{class}"
-        );
-        let link = cell.first_element_child().unwrap();
-        let target = link.attribute("href").unwrap().trim_start_matches('#');
-        let section = doc
-            .descendants()
-            .find(|n| n.attribute("id") == Some(target))
-            .unwrap_or_else(|| panic!("no section {target}"));
+    let check_section = |section: roxmltree::Node, target: &str| {
         // Six plots per run: trajectory, yaw rate, sideslip, steering, torques, friction.
         let svgs = section
             .descendants()
@@ -237,6 +239,41 @@ fn check_html(dir: &Path, matrix_cells: usize) {
                 .collect();
             assert_eq!(labels.len(), 2, "{target}");
             assert!(labels.iter().all(|l| l.contains('(')), "{labels:?}");
+        }
+    };
+    for cell in &cells {
+        let class = cell.attribute("class").unwrap();
+        assert!(
+            ["pass", "fail", "error", "info", "mixed"].contains(&class),
+            "{class}"
+        );
+        let link = cell.first_element_child().unwrap();
+        let href = link.attribute("href").unwrap();
+        if let Some(target) = href.strip_prefix('#') {
+            let section = doc
+                .descendants()
+                .find(|n| n.attribute("id") == Some(target))
+                .unwrap_or_else(|| panic!("no section {target}"));
+            check_section(section, target);
+        } else {
+            let page =
+                std::fs::read_to_string(dir.join(href)).unwrap_or_else(|e| panic!("{href}: {e}"));
+            let page = parse(&page);
+            let section = page
+                .descendants()
+                .find(|n| n.attribute("class") == Some("run"))
+                .unwrap_or_else(|| panic!("no section in {href}"));
+            check_section(section, href);
+            // Its trace beside it, and the way back.
+            let trace = href.replace("index.html", "trace.csv");
+            assert!(dir.join(&trace).exists(), "{trace}");
+            let back = page
+                .descendants()
+                .find(|n| n.has_tag_name("a"))
+                .and_then(|a| a.attribute("href"))
+                .unwrap();
+            let back = dir.join(href).parent().unwrap().join(back);
+            assert!(back.exists(), "{}", back.display());
         }
     }
     // The passive car on snow fails the lane change: a red (or, sampled, a mixed) cell.
