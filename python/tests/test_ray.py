@@ -70,3 +70,67 @@ def test_ray_refuses_python_policies_and_bad_chunks(tmp_path, local_ray):
         yawlab.bench({"none": "none"}, quick=True, executor="ray", chunk_size=0, out=tmp_path)
     with pytest.raises(ValueError, match="executor"):
         yawlab.bench({"none": "none"}, quick=True, executor="dask", out=tmp_path)
+
+
+def test_a_failed_task_is_its_cells_error_and_the_rest_completes(tmp_path, local_ray, monkeypatch):
+    import importlib
+    import os
+
+    module = importlib.import_module("yawlab.bench")
+    original = module._run_chunk
+
+    # A local function, so Ray ships it by value; it calls the real chunk runner (by
+    # reference, the workers' own yawlab) except for the chunk holding cell 0 (raises) or
+    # cell 1 (its worker process dies: Ray retries it, then gives up).
+    def flaky(grid, indices, out, first_pass):
+        if 0 in indices:
+            raise RuntimeError("injected failure")
+        if 1 in indices:
+            os._exit(1)
+        return original(grid, indices, out, first_pass)
+
+    monkeypatch.setattr(module, "_run_chunk", flaky)
+    controllers = {"none": "none", "pid": "pid"}
+    result = yawlab.bench(controllers, out=tmp_path, executor="ray", chunk_size=1, **GRID)
+    assert result["runs"] == 8 and result["errors"] == 2
+    runs = json.loads((tmp_path / "results.json").read_text())["runs"]
+    errors = {i: r["outcome"]["message"] for i, r in enumerate(runs) if "message" in r["outcome"]}
+    assert sorted(errors) == [0, 1], errors
+    assert "RayTaskError" in errors[0] and "injected failure" in errors[0], errors[0]
+    assert "WorkerCrashedError" in errors[1] or "worker" in errors[1].lower(), errors[1]
+    # The other six cells ran, as they do locally.
+    local = yawlab.bench(controllers, out=tmp_path / "local", **GRID)
+    a = without_timing(tmp_path / "local" / "results.json")["runs"]
+    b = without_timing(tmp_path / "results.json")["runs"]
+    assert [x for i, x in enumerate(a) if i > 1] == [x for i, x in enumerate(b) if i > 1]
+    assert local["errors"] == 0
+
+
+def test_ctrl_c_cancels_a_ray_grid(tmp_path, local_ray):
+    import _thread
+    import threading
+    import time
+
+    # Ctrl-C 3 s in (the tasks are running by then): bench raises KeyboardInterrupt soon
+    # after, writes no report, and the cancelled tasks free the cluster (a new task runs at
+    # once, not after the grid's remaining cells: 16 sine-with-dwell procedures, about a
+    # minute on two workers).
+    timer = threading.Timer(3.0, _thread.interrupt_main)
+    started = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        yawlab.bench(
+            {"none": "none", "pid": "pid"},
+            maneuvers=["sine_with_dwell"],
+            vehicles=["seed_car", "sedan"],
+            roads=["dry", "wet", "snow", "split_mu"],
+            out=tmp_path,
+            executor="ray",
+            chunk_size=1,
+        )
+    stopped = time.perf_counter() - started
+    assert stopped < 15.0, stopped
+    assert not (tmp_path / "results.json").exists()
+    started = time.perf_counter()
+    assert ray.get(ray.remote(lambda: 42).remote()) == 42
+    assert time.perf_counter() - started < 15.0
