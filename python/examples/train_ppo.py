@@ -18,11 +18,9 @@ The model and the observation normalisation are saved under --out.
 from __future__ import annotations
 
 import argparse
-import math
 import time
 from pathlib import Path
 
-import gymnasium as gym
 import numpy as np
 import torch
 from stable_baselines3 import PPO
@@ -30,65 +28,10 @@ from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
 import yawlab
 from yawlab.envs import _OBS_HIGH, _OBS_LOW
+from yawlab.evaluation import held_out_return, series_table, sine_with_dwell_series
 from yawlab.sb3 import make_vec_env
 
-AMPLITUDES = (1.5, 3.0, 4.5, 5.0, 5.5, 6.0, 6.5)
 ENV_KWARGS = dict(speed_kmh=(60.0, 100.0), mu=(0.5, 1.0))
-
-
-def held_out_returns(policy, episodes: int = 24) -> float:
-    """Mean return of `policy` (observation -> action) on held-out YawControl-v0 episodes."""
-    env = gym.make("yawlab/YawControl-v0", **ENV_KWARGS)
-    total = 0.0
-    for seed in range(10_000, 10_000 + episodes):
-        obs, _ = env.reset(seed=seed)
-        done = False
-        while not done:
-            obs, reward, terminated, truncated, _ = env.step(policy(obs))
-            total += reward
-            done = terminated or truncated
-    return total / episodes
-
-
-def sine_with_dwell_series(controller, mu: float) -> list:
-    """Per amplitude (times A): the worse (larger) side's signed yaw-rate ratios at COS + 1.0 s
-    and + 1.75 s, the smaller lateral displacement at BOS + 1.07 s (m), and whether both sides passed,
-    with `controller` a Rust controller's name or a Python policy."""
-    rows = []
-    for factor in AMPLITUDES:
-        sides = []
-        for mirrored in (False, True):
-            out = yawlab.run_maneuver(
-                "sine_with_dwell",
-                controller,
-                amplitude_factor=factor,
-                mirrored=mirrored,
-                mu=mu,
-                seed=1,
-            )
-            # A criterion's instant a run never reached (it spun first) has no metric.
-            m = {x["name"]: x["value"] for x in out["metrics"]}
-            passed = out["ending"] == "completed" and all(
-                x["passed"] is not False for x in out["metrics"]
-            )
-            sides.append(
-                (
-                    m.get("yaw-rate ratio 1.00 s after COS", math.nan),
-                    m.get("yaw-rate ratio 1.75 s after COS", math.nan),
-                    m.get("lateral displacement 1.07 s after BOS", math.nan),
-                    passed,
-                )
-            )
-        rows.append(
-            (
-                factor,
-                max((s[0] for s in sides if not math.isnan(s[0])), default=math.nan),
-                max((s[1] for s in sides if not math.isnan(s[1])), default=math.nan),
-                min((s[2] for s in sides if not math.isnan(s[2])), default=math.nan),
-                all(s[3] for s in sides),
-            )
-        )
-    return rows
 
 
 def main() -> None:
@@ -129,21 +72,17 @@ def main() -> None:
         action, _ = model.predict(venv.normalize_obs(obs), deterministic=True)
         return action
 
-    learned = held_out_returns(policy)
-    passive = held_out_returns(lambda obs: np.zeros(4, np.float32))
+    learned = held_out_return(policy, **ENV_KWARGS)
+    passive = held_out_return(lambda obs: np.zeros(4, np.float32), **ENV_KWARGS)
     print(f"held-out mean return: PPO {learned:.2f}, passive {passive:.2f}")
 
     for mu in (1.0, 0.5):
         print(f"\nFMVSS 126 sine with dwell, seed car, 80 km/h, mu {mu} (worse side of left and"
               " right; yaw-rate ratios in %, limits 35 and 20; displacement >= 1.83 m from 5 A on):")
-        print("amplitude" + "".join(f"{n:>29s}" for n in ("none", "pid", "ppo")))
-        columns = [sine_with_dwell_series(c, mu) for c in ("none", "pid", policy)]
-        for k, factor in enumerate(AMPLITUDES):
-            cells = [
-                f"{r1:6.2f} {r2:5.2f} {y:5.2f} m {'pass' if ok else 'FAIL'}"
-                for _, r1, r2, y, ok in (col[k] for col in columns)
-            ]
-            print(f"{factor:5.1f} A " + "".join(f"{c:>29s}" for c in cells))
+        columns = {c: sine_with_dwell_series(c, mu=mu) for c in ("none", "pid")}
+        columns["ppo"] = sine_with_dwell_series(policy, mu=mu)
+        print(series_table(columns))
+
 
 if __name__ == "__main__":
     main()
