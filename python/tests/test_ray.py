@@ -106,31 +106,56 @@ def test_a_failed_task_is_its_cells_error_and_the_rest_completes(tmp_path, local
     assert local["errors"] == 0
 
 
-def test_ctrl_c_cancels_a_ray_grid(tmp_path, local_ray):
-    import _thread
-    import threading
-    import time
-
-    # Ctrl-C 3 s in (the tasks are running by then): bench raises KeyboardInterrupt soon
-    # after, writes no report, and the cancelled tasks free the cluster (a new task runs at
-    # once, not after the grid's remaining cells: 16 sine-with-dwell procedures, about a
-    # minute on two workers).
-    timer = threading.Timer(3.0, _thread.interrupt_main)
-    started = time.perf_counter()
-    timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        yawlab.bench(
-            {"none": "none", "pid": "pid"},
-            maneuvers=["sine_with_dwell"],
-            vehicles=["seed_car", "sedan"],
-            roads=["dry", "wet", "snow", "split_mu"],
-            out=tmp_path,
-            executor="ray",
-            chunk_size=1,
-        )
-    stopped = time.perf_counter() - started
-    assert stopped < 15.0, stopped
-    assert not (tmp_path / "results.json").exists()
+CTRL_C_SCRIPT = """
+import sys, time
+import ray, yawlab
+ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+print("ready", flush=True)
+try:
+    yawlab.bench(
+        {"none": "none", "pid": "pid"},
+        maneuvers=["sine_with_dwell"],
+        vehicles=["seed_car", "sedan"],
+        roads=["dry", "wet", "snow", "split_mu"],
+        out=sys.argv[1],
+        executor="ray",
+        chunk_size=1,
+    )
+except KeyboardInterrupt:
     started = time.perf_counter()
     assert ray.get(ray.remote(lambda: 42).remote()) == 42
-    assert time.perf_counter() - started < 15.0
+    print(f"interrupted; a new task ran in {time.perf_counter() - started:.2f} s", flush=True)
+    sys.exit(130)
+print("finished", flush=True)
+"""
+
+
+def test_ctrl_c_cancels_a_ray_grid(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    # A real Ctrl-C (SIGINT) to a process running a Ray grid of 16 sine-with-dwell
+    # procedures (about a minute on two workers), 3 s after its tasks started: bench raises
+    # KeyboardInterrupt soon after, writes no report, and the cancelled tasks free the
+    # cluster (a new task runs at once, not after the grid's remaining cells).
+    proc = subprocess.Popen(
+        [sys.executable, "-c", CTRL_C_SCRIPT, str(tmp_path)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert proc.stdout.readline().strip() == "ready"
+        time.sleep(3.0)
+        sent = time.perf_counter()
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=120)
+    finally:
+        proc.kill()
+    assert proc.returncode == 130, (proc.returncode, out, err[-2000:])
+    assert time.perf_counter() - sent < 30.0
+    seconds = float(out.split("a new task ran in ")[1].split(" s")[0])
+    assert seconds < 15.0, out
+    assert not (tmp_path / "results.json").exists()
