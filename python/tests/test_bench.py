@@ -120,9 +120,23 @@ def test_ctrl_c_stops_the_grid(tmp_path):
     # Ctrl-C (as _thread.interrupt_main gives it) 0.2 s in: the grid of 16 sine-with-dwell
     # procedures (12 s here on one thread) stops after the cell it is running (under 1 s),
     # skipping the rest, and writes no report.
+    import signal
+
+    # Python's own SIGINT handler, even if pytest was started with SIGINT ignored (as a
+    # background job of a non-interactive shell is; interrupt_main then does nothing).
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.2, _thread.interrupt_main)
     started = time.perf_counter()
     timer.start()
+    try:
+        interrupted(tmp_path)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert time.perf_counter() - started < 8.0
+    assert not (tmp_path / "results.json").exists()
+
+
+def interrupted(tmp_path):
     with pytest.raises(KeyboardInterrupt):
         yawlab.bench(
             {"none": "none", "pid": "pid"},
@@ -132,5 +146,3 @@ def test_ctrl_c_stops_the_grid(tmp_path):
             out=tmp_path,
             jobs=1,
         )
-    assert time.perf_counter() - started < 8.0
-    assert not (tmp_path / "results.json").exists()

@@ -107,8 +107,11 @@ def test_a_failed_task_is_its_cells_error_and_the_rest_completes(tmp_path, local
 
 
 CTRL_C_SCRIPT = """
-import sys, time
+import signal, sys, time
 import ray, yawlab
+# Ctrl-C raises KeyboardInterrupt even if this process was started with SIGINT ignored
+# (as a background job of a non-interactive shell is).
+signal.signal(signal.SIGINT, signal.default_int_handler)
 ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
 print("ready", flush=True)
 try:
