@@ -28,7 +28,7 @@ from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
 import yawlab
 from yawlab.envs import _OBS_HIGH, _OBS_LOW
-from yawlab.evaluation import held_out_return, series_table, sine_with_dwell_series
+from yawlab.evaluation import report
 from yawlab.sb3 import make_vec_env
 
 ENV_KWARGS = dict(speed_kmh=(60.0, 100.0), mu=(0.5, 1.0))
@@ -72,16 +72,7 @@ def main() -> None:
         action, _ = model.predict(venv.normalize_obs(obs), deterministic=True)
         return action
 
-    learned = held_out_return(policy, **ENV_KWARGS)
-    passive = held_out_return(lambda obs: np.zeros(4, np.float32), **ENV_KWARGS)
-    print(f"held-out mean return: PPO {learned:.2f}, passive {passive:.2f}")
-
-    for mu in (1.0, 0.5):
-        print(f"\nFMVSS 126 sine with dwell, seed car, 80 km/h, mu {mu} (worse side of left and"
-              " right; yaw-rate ratios in %, limits 35 and 20; displacement >= 1.83 m from 5 A on):")
-        columns = {c: sine_with_dwell_series(c, mu=mu) for c in ("none", "pid")}
-        columns["ppo"] = sine_with_dwell_series(policy, mu=mu)
-        print(series_table(columns))
+    print(report(policy, "ppo", ENV_KWARGS))
 
 
 if __name__ == "__main__":

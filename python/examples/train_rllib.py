@@ -34,7 +34,7 @@ from ray.rllib.core.columns import Columns
 from ray.rllib.core.rl_module.default_model_config import DefaultModelConfig
 
 from yawlab.envs import _OBS_HIGH, _OBS_LOW
-from yawlab.evaluation import held_out_return, series_table, sine_with_dwell_series
+from yawlab.evaluation import report
 
 #: "module:id": the env runner imports yawlab (which registers the id) before making it.
 ENV_ID = "yawlab:yawlab/YawControl-v0"
@@ -128,15 +128,7 @@ def main() -> None:
     algo.save_to_path(str(args.out.resolve()))
 
     policy = deterministic_policy(algo)
-    learned = held_out_return(policy, **ENV_KWARGS)
-    passive = held_out_return(lambda obs: np.zeros(4, np.float32), **ENV_KWARGS)
-    print(f"held-out mean return: RLlib PPO {learned:.2f}, passive {passive:.2f}")
-    for mu in (1.0, 0.5):
-        print(f"\nFMVSS 126 sine with dwell, seed car, 80 km/h, mu {mu} (worse side of left and"
-              " right; yaw-rate ratios in %, limits 35 and 20; displacement >= 1.83 m from 5 A on):")
-        columns = {c: sine_with_dwell_series(c, mu=mu) for c in ("none", "pid")}
-        columns["rllib"] = sine_with_dwell_series(policy, mu=mu)
-        print(series_table(columns))
+    print(report(policy, "rllib", ENV_KWARGS))
     algo.stop()
     ray.shutdown()
 

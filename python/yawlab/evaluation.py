@@ -150,3 +150,21 @@ def series_table(columns: Dict[str, Sequence[SeriesRow]]) -> str:
             )
         lines.append(f"{row.amplitude_factor:5.1f} A " + "".join(f"{c:>29s}" for c in cells))
     return "\n".join(lines)
+
+
+def report(policy: Policy, label: str, env_kwargs: Dict[str, Any]) -> str:
+    """What the training examples print for a trained ``policy``: its held-out mean return
+    beside the passive car's (episodes made with ``env_kwargs``), then the sine-with-dwell
+    series on the dry road and on mu 0.5 beside the passive car and the PID ESC."""
+    learned = held_out_return(policy, **env_kwargs)
+    passive = held_out_return(lambda obs: np.zeros(4, np.float32), **env_kwargs)
+    lines = [f"held-out mean return: {label} {learned:.2f}, passive {passive:.2f}"]
+    for mu in (1.0, 0.5):
+        lines.append(
+            f"\nFMVSS 126 sine with dwell, seed car, 80 km/h, mu {mu} (worse side of left and"
+            " right; yaw-rate ratios in %, limits 35 and 20; displacement >= 1.83 m from 5 A on):"
+        )
+        columns = {c: sine_with_dwell_series(c, mu=mu) for c in ("none", "pid")}
+        columns[label] = sine_with_dwell_series(policy, mu=mu)
+        lines.append(series_table(columns))
+    return "\n".join(lines)
