@@ -12,7 +12,9 @@ and + 1.75 s (limits 35 % and 20 %), the lateral displacement at BOS + 1.07 s (a
 1.83 m for the seed car's class, from 5 A on) and the verdict, the worse of the left and
 right runs, for the passive car, yawlab's PID ESC and the policy, on the standard's dry road
 and on mu 0.5.
-The model and the observation normalisation are saved under --out.
+The model and the observation normalisation are saved under --out, with the policy
+exported to numpy (`policy.npz`, `yawlab.policies.MlpPolicy.load` reads it; it runs
+without torch and is the policy judged here).
 """
 
 from __future__ import annotations
@@ -21,14 +23,13 @@ import argparse
 import time
 from pathlib import Path
 
-import numpy as np
 import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
 import yawlab
-from yawlab.envs import _OBS_HIGH, _OBS_LOW
 from yawlab.evaluation import report
+from yawlab.policies import MlpPolicy
 from yawlab.sb3 import make_vec_env
 
 ENV_KWARGS = dict(speed_kmh=(60.0, 100.0), mu=(0.5, 1.0))
@@ -67,10 +68,10 @@ def main() -> None:
     print(f"trained {model.num_timesteps} steps in {seconds:.0f} s "
           f"({model.num_timesteps / seconds:.0f} steps/s, {args.envs} envs)")
 
-    def policy(obs: np.ndarray) -> np.ndarray:
-        obs = np.clip(np.asarray(obs, np.float32), _OBS_LOW, _OBS_HIGH)
-        action, _ = model.predict(venv.normalize_obs(obs), deterministic=True)
-        return action
+    policy = MlpPolicy.from_sb3(
+        model, venv, env="yawlab/YawControl-v0", timesteps=model.num_timesteps, seed=args.seed
+    )
+    policy.save(args.out / "policy.npz")
 
     print(report(policy, "ppo", ENV_KWARGS))
 
