@@ -143,21 +143,31 @@ def test_ctrl_c_cancels_a_ray_grid(tmp_path):
     # procedures (about a minute on two workers), 3 s after its tasks started: bench raises
     # KeyboardInterrupt soon after, writes no report, and the cancelled tasks free the
     # cluster (a new task runs at once, not after the grid's remaining cells).
-    proc = subprocess.Popen(
-        [sys.executable, "-c", CTRL_C_SCRIPT, str(tmp_path)],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        assert proc.stdout.readline().strip() == "ready"
-        time.sleep(3.0)
-        sent = time.perf_counter()
-        proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=120)
-    finally:
-        proc.kill()
-    assert proc.returncode == 130, (proc.returncode, out, err[-2000:])
+    def interrupted_run():
+        proc = subprocess.Popen(
+            [sys.executable, "-c", CTRL_C_SCRIPT, str(tmp_path)],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        try:
+            assert proc.stdout.readline().strip() == "ready"
+            time.sleep(3.0)
+            sent = time.perf_counter()
+            proc.send_signal(signal.SIGINT)
+            out, err = proc.communicate(timeout=120)
+        finally:
+            proc.kill()
+        return proc.returncode, out, err, sent
+
+    code, out, err, sent = interrupted_run()
+    if code != 130 and "grpc" in err and "interrupted" not in out:
+        # Ray's own driver sometimes aborts in its gRPC client when the SIGINT lands (a C++
+        # stack trace, exit 1; seen once in CI, in the gymnasium 1.2.2 venv): the grid still
+        # stopped and wrote nothing. Once more, to check the cancellation itself.
+        assert not (tmp_path / "results.json").exists()
+        code, out, err, sent = interrupted_run()
+    assert code == 130, (code, out, err[-2000:])
     assert time.perf_counter() - sent < 30.0
     seconds = float(out.split("a new task ran in ")[1].split(" s")[0])
     assert seconds < 15.0, out
