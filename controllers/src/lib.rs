@@ -67,11 +67,13 @@ pub fn params(name: &str) -> Option<Vec<ParamSpec>> {
 
 /// Build the controller `name` for `vehicle`, with the parameters of `config` (a TOML
 /// table; missing keys take their defaults, an optional `controller = "NAME"` must match).
+/// Every controller is `Send`: it may run on another thread than the one that built it (an
+/// environment's parallel episodes, a grid's workers).
 pub fn build(
     name: &str,
     vehicle: &Vehicle,
     config: &toml::Table,
-) -> Result<Box<dyn Controller>, ConfigError> {
+) -> Result<Box<dyn Controller + Send>, ConfigError> {
     let specs = params(name).ok_or_else(|| ConfigError::UnknownController {
         name: name.into(),
         known: names().join(", "),

@@ -8,7 +8,7 @@ use common::{maneuver, statistic, vehicle};
 use yawlab_maneuvers::ManeuverOptions;
 use yawlab_sim::RunSettings;
 
-fn build(config: &str) -> Result<Box<dyn yawlab_sim::Controller>, String> {
+fn build(config: &str) -> Result<Box<dyn yawlab_sim::Controller + Send>, String> {
     let v = vehicle("sedan");
     yawlab_controllers::build("mpc", &v, &config.parse().unwrap()).map_err(|e| e.to_string())
 }

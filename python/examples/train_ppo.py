@@ -15,6 +15,11 @@ and on mu 0.5.
 The model and the observation normalisation are saved under --out, with the policy
 exported to numpy (`policy.npz`, `yawlab.policies.MlpPolicy.load` reads it; it runs
 without torch and is the policy judged here).
+
+With `--base-controller pid` the policy is a residual one: its action is added to the PID
+ESC's command at every step (`YawControlEnv(base_controller="pid")`), it starts from the
+PID's behaviour (the action head's initial weights are near zero) and explores around it
+with a smaller initial spread (`--log-std-init`, default -1.0 then, 0.0 without a base).
 """
 
 from __future__ import annotations
@@ -27,7 +32,6 @@ import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-import yawlab
 from yawlab.evaluation import report
 from yawlab.policies import MlpPolicy
 from yawlab.sb3 import make_vec_env
@@ -41,11 +45,17 @@ def main() -> None:
     parser.add_argument("--envs", type=int, default=16)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", type=Path, default=Path("ppo_yawcontrol"))
+    parser.add_argument("--base-controller", default=None, help="e.g. pid: a residual policy")
+    parser.add_argument("--log-std-init", type=float, default=None)
     args = parser.parse_args()
+    env_kwargs = dict(ENV_KWARGS, base_controller=args.base_controller)
+    log_std_init = args.log_std_init
+    if log_std_init is None:
+        log_std_init = -1.0 if args.base_controller else 0.0
     # One core for torch, the rest for the vector env's Rust threads.
     torch.set_num_threads(1)
 
-    venv = VecNormalize(VecMonitor(make_vec_env(num_envs=args.envs, **ENV_KWARGS)), gamma=0.99)
+    venv = VecNormalize(VecMonitor(make_vec_env(num_envs=args.envs, **env_kwargs)), gamma=0.99)
     venv.seed(args.seed)
     model = PPO(
         "MlpPolicy",
@@ -58,6 +68,7 @@ def main() -> None:
         seed=args.seed,
         device="cpu",
         verbose=0,
+        policy_kwargs=dict(log_std_init=log_std_init),
     )
     start = time.perf_counter()
     model.learn(total_timesteps=args.timesteps)
@@ -69,11 +80,16 @@ def main() -> None:
           f"({model.num_timesteps / seconds:.0f} steps/s, {args.envs} envs)")
 
     policy = MlpPolicy.from_sb3(
-        model, venv, env="yawlab/YawControl-v0", timesteps=model.num_timesteps, seed=args.seed
+        model,
+        venv,
+        base_controller=args.base_controller,
+        env="yawlab/YawControl-v0",
+        timesteps=model.num_timesteps,
+        seed=args.seed,
     )
     policy.save(args.out / "policy.npz")
 
-    print(report(policy, "ppo", ENV_KWARGS))
+    print(report(policy, "ppo", env_kwargs))
 
 
 if __name__ == "__main__":

@@ -161,7 +161,13 @@ class YawControlEnv(gym.Env):
 
     Action (float32, 4, in [-1, 1]): per wheel FL, FR, RL, RR, a negative value brakes that
     wheel with that share of its brake's largest torque, a positive one drives it with that
-    share of its motor's (nothing without a motor).
+    share of its motor's (nothing without a motor). With ``base_controller`` (a Rust
+    controller's name, ``"pid"``, ``"lqr"`` or ``"mpc"``, with its default parameters, run
+    at ``control_rate_hz``) the agent is a residual policy: its action is added to that
+    controller's command at every step (per wheel, the brake torque change is
+    max(0, base brake - a brake_max) and the drive's base drive + max(0, a) drive_max, so a
+    positive value takes back the base's braking), and an action of zeros drives the car as
+    the base controller alone does. The reward's effort term is the action's, the residual.
 
     Reward per control step of length dt (s), with the true yaw rate r, reference r_ref,
     sideslip beta, its bound beta_max = atan(0.02 mu g) (Rajamani, sec. 8) and action a::
@@ -188,6 +194,7 @@ class YawControlEnv(gym.Env):
         control_rate_hz: float = 100.0,
         render_mode: Optional[str] = None,
         amplitude_factor: Tuple[float, float] = (1.5, 6.5),
+        base_controller: Optional[str] = None,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
@@ -201,6 +208,7 @@ class YawControlEnv(gym.Env):
         self.mu = (float(mu[0]), float(mu[1]))
         self.amplitude_factor = (float(amplitude_factor[0]), float(amplitude_factor[1]))
         self.sensors = sensors
+        self.base_controller = base_controller
         self.control_rate_hz = float(control_rate_hz)
         self.dt = 1.0 / self.control_rate_hz
         self.observation_space = spaces.Box(_OBS_LOW, _OBS_HIGH, dtype=np.float32)
@@ -229,6 +237,7 @@ class YawControlEnv(gym.Env):
             amplitude_factor=amplitude_factor,
             # The trace (for the metrics at the end) once per control step.
             record_every=0,
+            base_controller=self.base_controller,
         )
         self._mu = mu
 
@@ -325,6 +334,7 @@ class YawControlVectorEnv(VectorEnv):
         threads: int = 0,
         amplitude_factor: Tuple[float, float] = (1.5, 6.5),
         autoreset_mode: Any = AutoresetMode.NEXT_STEP,
+        base_controller: Optional[str] = None,
     ) -> None:
         modes = (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP)
         autoreset_mode = AutoresetMode(autoreset_mode)
@@ -353,6 +363,7 @@ class YawControlVectorEnv(VectorEnv):
             sensors=sensors,
             control_rate_hz=float(control_rate_hz),
             threads=int(threads),
+            base_controller=base_controller,
         )
         self._mu = np.ones(self.num_envs)
         self._autoreset = np.zeros(self.num_envs, dtype=bool)

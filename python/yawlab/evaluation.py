@@ -42,7 +42,12 @@ def held_out_return(
     **env_kwargs: Any,
 ) -> float:
     """Mean return of ``policy`` over ``episodes`` episodes of ``env_id`` (made with
-    ``env_kwargs``) reset with seeds ``first_seed``, ``first_seed + 1``, ..."""
+    ``env_kwargs``) reset with seeds ``first_seed``, ``first_seed + 1``, ... A residual
+    policy (one with a ``base_controller`` attribute) runs over its base controller unless
+    ``env_kwargs`` names one."""
+    base = getattr(policy, "base_controller", None)
+    if base is not None:
+        env_kwargs = {"base_controller": base, **env_kwargs}
     env = gym.make(env_id, **env_kwargs)
     total = 0.0
     for seed in range(first_seed, first_seed + episodes):
@@ -154,11 +159,16 @@ def series_table(columns: Dict[str, Sequence[SeriesRow]]) -> str:
 
 def report(policy: Policy, label: str, env_kwargs: Dict[str, Any]) -> str:
     """What the training examples print for a trained ``policy``: its held-out mean return
-    beside the passive car's (episodes made with ``env_kwargs``), then the sine-with-dwell
-    series on the dry road and on mu 0.5 beside the passive car and the PID ESC."""
+    beside the passive car's and the PID ESC's (episodes made with ``env_kwargs``), then the
+    sine-with-dwell series on the dry road and on mu 0.5 beside the passive car and the PID
+    ESC."""
     learned = held_out_return(policy, **env_kwargs)
-    passive = held_out_return(lambda obs: np.zeros(4, np.float32), **env_kwargs)
-    lines = [f"held-out mean return: {label} {learned:.2f}, passive {passive:.2f}"]
+    kwargs = {k: v for k, v in env_kwargs.items() if k != "base_controller"}
+    passive = held_out_return(_Zeros(), **kwargs)
+    pid = held_out_return(_Zeros("pid"), **kwargs)
+    lines = [
+        f"held-out mean return: {label} {learned:.2f}, passive {passive:.2f}, pid {pid:.2f}"
+    ]
     for mu in (1.0, 0.5):
         lines.append(
             f"\nFMVSS 126 sine with dwell, seed car, 80 km/h, mu {mu} (worse side of left and"
@@ -168,3 +178,13 @@ def report(policy: Policy, label: str, env_kwargs: Dict[str, Any]) -> str:
         columns[label] = sine_with_dwell_series(policy, mu=mu)
         lines.append(series_table(columns))
     return "\n".join(lines)
+
+
+class _Zeros:
+    """The policy of no action: the passive car, or ``base_controller`` alone."""
+
+    def __init__(self, base_controller: Union[str, None] = None) -> None:
+        self.base_controller = base_controller
+
+    def __call__(self, obs: Any) -> np.ndarray:
+        return np.zeros(4, np.float32)

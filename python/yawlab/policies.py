@@ -35,7 +35,10 @@ class MlpPolicy:
     layers' activation and ``z = clip((clip(obs, low, high) - mean) / sqrt(var + eps),
     -clip_obs, clip_obs)``, where ``low`` and ``high`` are the environment's observation
     bounds. ``layers`` are (weight (out, in), bias (out,)) pairs; ``meta`` is free-form
-    (how it was trained)."""
+    (how it was trained). A policy trained as a residual of a Rust controller
+    (``YawControlEnv(base_controller=...)``) names it in ``base_controller``: wherever it
+    runs (:func:`yawlab.run_maneuver`, :func:`yawlab.bench`), its action is added to that
+    controller's command."""
 
     def __init__(
         self,
@@ -47,7 +50,11 @@ class MlpPolicy:
         epsilon: float = 1e-8,
         activation: str = "tanh",
         meta: Optional[Dict[str, Any]] = None,
+        base_controller: Optional[str] = None,
     ) -> None:
+        if base_controller is not None and not isinstance(base_controller, str):
+            raise ValueError(f"base_controller must be a controller's name, not {base_controller!r}")
+        self.base_controller = base_controller
         if activation not in _ACTIVATIONS:
             raise ValueError(f"activation must be one of {sorted(_ACTIVATIONS)}, not {activation!r}")
         if not layers:
@@ -92,10 +99,17 @@ class MlpPolicy:
         return np.clip(x, -1.0, 1.0).astype(np.float32)
 
     @classmethod
-    def from_sb3(cls, model: Any, vec_normalize: Any = None, **meta: Any) -> "MlpPolicy":
+    def from_sb3(
+        cls,
+        model: Any,
+        vec_normalize: Any = None,
+        base_controller: Optional[str] = None,
+        **meta: Any,
+    ) -> "MlpPolicy":
         """The deterministic policy of a Stable-Baselines3 PPO ``model`` with an ``MlpPolicy``
         (linear layers and one activation), with the observation statistics of its
-        ``VecNormalize`` wrapper (none: identity)."""
+        ``VecNormalize`` wrapper (none: identity), and the base controller it was trained
+        over, if any."""
         import torch
 
         policy = model.policy
@@ -129,6 +143,7 @@ class MlpPolicy:
             epsilon=eps,
             activation=activation or "tanh",
             meta=meta,
+            base_controller=base_controller,
         )
 
     def save(self, path: Union[str, Path]) -> None:
@@ -144,6 +159,7 @@ class MlpPolicy:
                         "epsilon": self.epsilon,
                         "activation": self.activation,
                         "meta": self.meta,
+                        "base_controller": self.base_controller,
                     }
                 )
             ),
@@ -168,6 +184,7 @@ class MlpPolicy:
                     epsilon=header["epsilon"],
                     activation=header["activation"],
                     meta=header.get("meta"),
+                    base_controller=header.get("base_controller"),
                 )
         except (KeyError, ValueError, TypeError, OSError) as e:
             raise ValueError(f"{path}: not a yawlab policy file ({e})") from e

@@ -29,7 +29,10 @@ def run_maneuver(
     and returning its action (4 values in [-1, 1]), called at ``control_rate_hz``.
     ``options`` are those of ``yawlab._core.Episode`` (``speed_kmh``, ``mu``, ``split_mu``,
     ``mirrored``, ``duration_s``, ``sensors``, ``seed``, and for the sine with dwell and the
-    random steering ``amplitude_factor``).
+    random steering ``amplitude_factor``). A policy with a ``base_controller`` attribute
+    (a residual policy, e.g. a :class:`yawlab.policies.MlpPolicy` trained with one) has
+    its action added to that Rust controller's command, unless ``base_controller`` is
+    given among the options.
 
     Returns a dict: ``ending``, ``metrics`` (the maneuver's, as dicts with name, value, unit,
     criterion, passed), ``trace`` (channel name -> array, one value per plant step; a pandas
@@ -40,6 +43,7 @@ def run_maneuver(
     else:
         if config is not None:
             raise ValueError("config is for Rust controllers; a Python policy takes none")
+        options.setdefault("base_controller", getattr(controller, "base_controller", None))
         episode = _core.Episode(name, vehicle, control_rate_hz=control_rate_hz, **options)
         while not episode.done:
             action = np.asarray(controller(episode.observation()), dtype=np.float64)

@@ -125,10 +125,13 @@ pub fn registry_controller(cell: &Cell, vehicle: &Vehicle) -> Result<Box<dyn Con
             );
         }
     }
-    yawlab_controllers::build(&c.kind, vehicle, &config).map_err(|e| match &c.config {
-        Some(path) => format!("{}: {e}", path.display()),
-        None => e.to_string(),
-    })
+    match yawlab_controllers::build(&c.kind, vehicle, &config) {
+        Ok(controller) => Ok(controller),
+        Err(e) => Err(match &c.config {
+            Some(path) => format!("{}: {e}", path.display()),
+            None => e.to_string(),
+        }),
+    }
 }
 
 /// Run every cell of `grid` with the registry's controllers, calling `progress` after each

@@ -130,6 +130,23 @@ impl AgentIo {
         Ok(())
     }
 
+    /// The actuator command of a checked action added to a base controller's command
+    /// (a residual policy): per wheel, the brake torque change is
+    /// max(0, base brake - a brake_max) and the drive torque change base drive +
+    /// max(0, a) drive_max, so a negative value brakes more and a positive one takes back the
+    /// base's braking (and drives a wheel with a motor); the base's steering addition is
+    /// kept. With no base command this is [`AgentIo::command`].
+    pub(crate) fn command_over(&self, base: &ActuatorCommand, a: &[f64]) -> ActuatorCommand {
+        let mut command = *base;
+        for (i, &ai) in a.iter().enumerate() {
+            command.brake_torque_delta_nm[i] =
+                (base.brake_torque_delta_nm[i] - ai * self.brake_max_nm[i]).max(0.0);
+            command.drive_torque_delta_nm[i] =
+                base.drive_torque_delta_nm[i] + ai.max(0.0) * self.drive_max_nm[i];
+        }
+        command
+    }
+
     /// The actuator command of a checked action.
     pub(crate) fn command(&self, a: &[f64]) -> ActuatorCommand {
         let mut command = ActuatorCommand::default();

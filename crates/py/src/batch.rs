@@ -11,7 +11,7 @@ use pyo3::types::PyDict;
 use rayon::prelude::*;
 use yawlab_vehicle::Vehicle;
 
-use crate::episode::{load_vehicle, AgentEpisode, EpisodeSpec};
+use crate::episode::{self, load_vehicle, AgentEpisode, EpisodeSpec};
 
 /// Columns of [`EpisodeBatch::packed`].
 const PACKED: usize = 15;
@@ -24,6 +24,7 @@ pub struct EpisodeBatch {
     sensors: String,
     control_rate_hz: f64,
     record_every: usize,
+    base_controller: Option<String>,
     episodes: Vec<Option<AgentEpisode>>,
     pool: rayon::ThreadPool,
 }
@@ -33,10 +34,11 @@ impl EpisodeBatch {
     /// `n` episode slots for the vehicle preset or TOML file `vehicle`, with `sensors`
     /// ("production" or "ideal") at `control_rate_hz`, stepped by `threads` threads (0: one
     /// per core), each episode's trace recording every `record_every`-th plant step (0, the
-    /// default: once per control period).
+    /// default: once per control period), each action added to `base_controller`'s command
+    /// when one is named (as `Episode`'s).
     #[new]
     #[pyo3(signature = (n, vehicle = "seed_car", *, sensors = "production",
-        control_rate_hz = 100.0, threads = 0, record_every = 0))]
+        control_rate_hz = 100.0, threads = 0, record_every = 0, base_controller = None))]
     fn new(
         n: usize,
         vehicle: &str,
@@ -44,6 +46,7 @@ impl EpisodeBatch {
         control_rate_hz: f64,
         threads: usize,
         record_every: usize,
+        base_controller: Option<String>,
     ) -> PyResult<Self> {
         if n == 0 {
             return Err(PyValueError::new_err("n must be at least 1"));
@@ -52,11 +55,15 @@ impl EpisodeBatch {
             .num_threads(threads)
             .build()
             .map_err(|e| PyValueError::new_err(format!("cannot start {threads} threads: {e}")))?;
+        let vehicle = Arc::new(load_vehicle(vehicle)?);
+        // A base controller that cannot be built is refused here, not at the first reset.
+        episode::base_controller(&vehicle, base_controller.as_deref(), control_rate_hz)?;
         Ok(Self {
-            vehicle: Arc::new(load_vehicle(vehicle)?),
+            vehicle,
             sensors: sensors.to_string(),
             control_rate_hz,
             record_every,
+            base_controller,
             episodes: (0..n).map(|_| None).collect(),
             pool,
         })
@@ -97,6 +104,7 @@ impl EpisodeBatch {
             amplitude_factor,
             record_every: self.record_every,
             track_cones: false,
+            base_controller: self.base_controller.clone(),
         };
         *slot = Some(AgentEpisode::new(self.vehicle.clone(), &spec)?);
         Ok(())

@@ -27,8 +27,9 @@ use yawlab_vehicle::Vehicle;
 use crate::agent::AgentIo;
 use crate::errors::YawlabError;
 
-/// The Python policies of a grid, by label.
-pub(crate) type Policies = HashMap<String, Arc<Py<PyAny>>>;
+/// The Python policies of a grid, by label, each with the registry controller it is a
+/// residual of (its `base_controller` attribute), if any.
+pub(crate) type Policies = HashMap<String, (Arc<Py<PyAny>>, Option<String>)>;
 
 /// The grid's kind of a Python policy.
 const PYTHON: &str = "python";
@@ -39,6 +40,8 @@ struct PyPolicy {
     policy: Arc<Py<PyAny>>,
     rate_hz: f64,
     io: AgentIo,
+    /// The controller whose command the action is added to, if any.
+    base: Option<Box<dyn Controller + Send>>,
 }
 
 impl Controller for PyPolicy {
@@ -48,13 +51,17 @@ impl Controller for PyPolicy {
 
     fn reset(&mut self) {
         self.io.reset();
+        if let Some(b) = self.base.as_mut() {
+            b.reset();
+        }
     }
 
     fn rate_hz(&self) -> f64 {
         self.rate_hz
     }
 
-    fn update(&mut self, sensors: &Sensors, _driver: &DriverRequest) -> ActuatorCommand {
+    fn update(&mut self, sensors: &Sensors, driver: &DriverRequest) -> ActuatorCommand {
+        let base = self.base.as_mut().map(|b| b.update(sensors, driver));
         self.io.update(sensors);
         let obs = self.io.observation(sensors);
         let action = Python::attach(|py| -> Result<Vec<f64>, String> {
@@ -71,7 +78,10 @@ impl Controller for PyPolicy {
         })
         .and_then(|a| AgentIo::check_action(&a).map(|()| a));
         match action {
-            Ok(a) => self.io.command(&a),
+            Ok(a) => match base {
+                Some(b) => self.io.command_over(&b, &a),
+                None => self.io.command(&a),
+            },
             // The runner turns a panic into the run's error cell, with this message.
             Err(e) => panic!("the Python controller '{}': {e}", self.name),
         }
@@ -91,7 +101,7 @@ pub(crate) fn grid_of(
     seed: u64,
 ) -> PyResult<(Grid, Policies)> {
     let mut grid = if quick { Grid::quick() } else { Grid::full() };
-    let mut policies: HashMap<String, Arc<Py<PyAny>>> = HashMap::new();
+    let mut policies: Policies = HashMap::new();
     grid.controllers.clear();
     for (label, value) in controllers.iter() {
         let label: String = label
@@ -104,7 +114,15 @@ pub(crate) fn grid_of(
                 config: None,
             });
         } else if value.is_callable() {
-            policies.insert(label.clone(), Arc::new(value.clone().unbind()));
+            let base: Option<String> = match value.getattr("base_controller") {
+                Ok(b) if !b.is_none() => Some(b.extract().map_err(|_| {
+                    PyValueError::new_err(format!(
+                        "controllers[{label:?}].base_controller: a registry controller's name"
+                    ))
+                })?),
+                _ => None,
+            };
+            policies.insert(label.clone(), (Arc::new(value.clone().unbind()), base));
             grid.controllers.push(ControllerEntry {
                 label,
                 kind: PYTHON.into(),
@@ -204,14 +222,17 @@ pub(crate) fn bench<'py>(
         if cell.controller.kind != PYTHON {
             return registry_controller(cell, vehicle);
         }
-        let policy = policies
+        let (policy, base) = policies
             .get(&cell.controller.label)
             .ok_or_else(|| format!("no policy '{}'", cell.controller.label))?;
+        let base = crate::episode::base_controller(vehicle, base.as_deref(), control_rate_hz)
+            .map_err(|e| e.to_string())?;
         Ok(Box::new(PyPolicy {
             name: cell.controller.label.clone(),
             policy: policy.clone(),
             rate_hz: control_rate_hz,
             io: AgentIo::new(vehicle, cell.road.lowest_mu(), false),
+            base,
         }))
     };
     let cancel = Arc::new(AtomicBool::new(false));

@@ -12,7 +12,7 @@ use yawlab_maneuvers::lane_change::cones_hit;
 use yawlab_maneuvers::random_steer::RandomSteer;
 use yawlab_maneuvers::sine_with_dwell::SineWithDwell;
 use yawlab_maneuvers::ManeuverOptions;
-use yawlab_sim::{ControllerTelemetry, Maneuver, Metric, RunSettings, SensorModel};
+use yawlab_sim::{Controller, ControllerTelemetry, Maneuver, Metric, RunSettings, SensorModel};
 
 use yawlab_vehicle::Vehicle;
 
@@ -40,6 +40,8 @@ pub(crate) struct AgentEpisode {
     cones_hit: Option<Vec<bool>>,
     /// Where the path projection of [`AgentEpisode::path_view`] last found the car.
     path_hint: usize,
+    /// The controller whose command the action is added to (a residual policy), if any.
+    base: Option<Box<dyn Controller + Send>>,
 }
 
 /// How an episode is set up (see [`Episode`]'s constructor).
@@ -61,6 +63,9 @@ pub(crate) struct EpisodeSpec {
     pub record_every: usize,
     /// Count the cones the car's outline passes over (the lane changes' cones).
     pub track_cones: bool,
+    /// A registry controller (with its default parameters) whose command the action is
+    /// added to ([`AgentIo::command_over`]); `None`: the action alone.
+    pub base_controller: Option<String>,
 }
 
 /// A catalogue maneuver in progress, stepped by an agent's per-wheel torque changes.
@@ -165,11 +170,17 @@ impl AgentEpisode {
             Some((l, r)) => l.min(r),
             None => spec.mu.unwrap_or(1.0),
         };
+        let base = base_controller(
+            &vehicle,
+            spec.base_controller.as_deref(),
+            spec.control_rate_hz,
+        )?;
         let mut episode = Self {
             io: AgentIo::new(&vehicle, road_mu, ideal),
             vehicle_geometry: (p.geometry.body_length_m, p.geometry.body_width_m),
             cones_hit: None,
             path_hint: 0,
+            base,
             inner: yawlab_sim::Episode::new(vehicle, m, spec.control_rate_hz, settings),
         };
         if spec.track_cones {
@@ -200,11 +211,19 @@ impl AgentEpisode {
         AgentIo::check_action(a).map_err(PyValueError::new_err)
     }
 
-    /// One control period with a checked action.
+    /// One control period with a checked action (added to the base controller's command
+    /// for this instant, with a base controller).
     pub(crate) fn step(&mut self, a: &[f64]) {
-        let command = self.io.command(a);
+        let (command, telemetry) = match self.base.as_mut() {
+            Some(base) => {
+                let o = self.inner.observation();
+                let command = base.update(&o.reading, &o.request);
+                (self.io.command_over(&command, a), base.telemetry())
+            }
+            None => (self.io.command(a), ControllerTelemetry::default()),
+        };
         let before = self.pose();
-        self.inner.step(command, ControllerTelemetry::default());
+        self.inner.step(command, telemetry);
         self.estimate();
         if let Some(hit) = self.cones_hit.as_mut() {
             let (s, _) = self.inner.state();
@@ -294,6 +313,29 @@ impl AgentEpisode {
     }
 }
 
+/// The base controller `name`, built for `vehicle` with its default parameters and reset;
+/// it must run at the episode's control rate `control_rate_hz`.
+pub(crate) fn base_controller(
+    vehicle: &Vehicle,
+    name: Option<&str>,
+    control_rate_hz: f64,
+) -> PyResult<Option<Box<dyn Controller + Send>>> {
+    let Some(name) = name else {
+        return Ok(None);
+    };
+    let mut c = yawlab_controllers::build(name, vehicle, &toml::Table::new())
+        .map_err(|e| PyValueError::new_err(format!("base_controller: {e}")))?;
+    if (c.rate_hz() - control_rate_hz).abs() > 1e-9 * control_rate_hz {
+        return Err(PyValueError::new_err(format!(
+            "base_controller {name:?} runs at {} Hz: control_rate_hz must be the same, not {}",
+            c.rate_hz(),
+            control_rate_hz
+        )));
+    }
+    c.reset();
+    Ok(Some(c))
+}
+
 /// `angle` wrapped into [-pi, pi), rad.
 fn wrap_angle(angle: f64) -> f64 {
     (angle + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
@@ -321,12 +363,16 @@ impl Episode {
     /// when None). The trace records every `record_every`-th plant step (0: once per control
     /// period, which bounds a long episode's memory; the metrics then come from that trace).
     /// With `track_cones` the episode counts the cones of the course the car's outline
-    /// (body length x width about the CG) passes over (`cones_hit`).
+    /// (body length x width about the CG) passes over (`cones_hit`). With `base_controller`
+    /// (a Rust controller's name: "pid", "lqr", "mpc", with its default parameters, run at
+    /// `control_rate_hz`) the action is added to that controller's command at every step,
+    /// as a residual policy's is: per wheel, the brake torque change is
+    /// max(0, base brake - a brake_max), the drive's base drive + max(0, a) drive_max.
     #[new]
     #[pyo3(signature = (maneuver, vehicle = "seed_car", *, speed_kmh = None, mu = None,
         split_mu = None, mirrored = false, duration_s = None, sensors = "production", seed = 0,
         control_rate_hz = 100.0, amplitude_factor = None, record_every = 1,
-        track_cones = false))]
+        track_cones = false, base_controller = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         maneuver: &str,
@@ -342,6 +388,7 @@ impl Episode {
         amplitude_factor: Option<f64>,
         record_every: usize,
         track_cones: bool,
+        base_controller: Option<String>,
     ) -> PyResult<Self> {
         let car = load_vehicle(vehicle)?;
         let spec = EpisodeSpec {
@@ -357,6 +404,7 @@ impl Episode {
             amplitude_factor,
             record_every,
             track_cones,
+            base_controller,
         };
         Ok(Self {
             inner: AgentEpisode::new(Arc::new(car), &spec)?,

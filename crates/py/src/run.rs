@@ -91,6 +91,7 @@ pub(crate) fn run_maneuver<'py>(
         amplitude_factor,
         record_every: 1,
         track_cones: false,
+        base_controller: None,
     };
     // The same checks and maneuver as an episode's.
     let (m, settings) = AgentEpisode::maneuver_and_settings(&car, &spec)?;
