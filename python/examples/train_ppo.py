@@ -45,6 +45,7 @@ def main() -> None:
     parser.add_argument("--envs", type=int, default=16)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", type=Path, default=Path("ppo_yawcontrol"))
+    parser.add_argument("--env", default="yawlab/YawControl-v1")
     parser.add_argument("--base-controller", default=None, help="e.g. pid: a residual policy")
     parser.add_argument("--log-std-init", type=float, default=None)
     args = parser.parse_args()
@@ -55,7 +56,7 @@ def main() -> None:
     # One core for torch, the rest for the vector env's Rust threads.
     torch.set_num_threads(1)
 
-    venv = VecNormalize(VecMonitor(make_vec_env(num_envs=args.envs, **env_kwargs)), gamma=0.99)
+    venv = VecNormalize(VecMonitor(make_vec_env(args.env, num_envs=args.envs, **env_kwargs)), gamma=0.99)
     venv.seed(args.seed)
     model = PPO(
         "MlpPolicy",
@@ -83,13 +84,13 @@ def main() -> None:
         model,
         venv,
         base_controller=args.base_controller,
-        env="yawlab/YawControl-v0",
+        env=args.env,
         timesteps=model.num_timesteps,
         seed=args.seed,
     )
     policy.save(args.out / "policy.npz")
 
-    print(report(policy, "ppo", env_kwargs))
+    print(report(policy, "ppo", env_kwargs, env_id=args.env))
 
 
 if __name__ == "__main__":

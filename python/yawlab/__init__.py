@@ -3,7 +3,9 @@
 - :class:`Tire`: a ``.tir`` property file's model (PAC89, PAC2002, MF 5.2 / 6.1 / 6.2),
   evaluated over numpy arrays with broadcasting.
 - ``gymnasium.make("yawlab/YawControl-v0")`` (:class:`yawlab.envs.YawControlEnv`): keep a
-  car a driver steers through a maneuver on its yaw-rate reference with per-wheel torques.
+  car a driver steers through a maneuver on its yaw-rate reference with per-wheel torques;
+  ``"yawlab/YawControl-v1"`` (:class:`yawlab.envs.YawControlEnvV1`): mirrored episodes and
+  a reward on what FMVSS 126 judges, stability and lateral response.
 - ``gymnasium.make("yawlab/LaneChange-v0")`` (:class:`yawlab.lane_change.LaneChangeEnv`):
   drive the ISO 3888-1 lane change, steering and per-wheel torques, without hitting a cone.
 - :mod:`yawlab.sb3`: Stable-Baselines3's ``VecEnv`` over the native vector env (imports
@@ -44,5 +46,10 @@ gymnasium.register(
     id="yawlab/YawControl-v0",
     entry_point="yawlab.envs:YawControlEnv",
     vector_entry_point="yawlab.envs:YawControlVectorEnv",
+)
+gymnasium.register(
+    id="yawlab/YawControl-v1",
+    entry_point="yawlab.envs:YawControlEnvV1",
+    vector_entry_point="yawlab.envs:YawControlVectorEnvV1",
 )
 gymnasium.register(id="yawlab/LaneChange-v0", entry_point="yawlab.lane_change:LaneChangeEnv")

@@ -123,6 +123,7 @@ class EpisodeBatch:
         mu: float,
         seed: int,
         amplitude_factor: Optional[float] = None,
+        mirrored: bool = False,
     ) -> None: ...
     def step(
         self, actions: npt.NDArray[np.float64], step: Optional[List[bool]] = None

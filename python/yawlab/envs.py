@@ -56,6 +56,35 @@ def _reward(
     return reward - np.where(terminated, COST_LIMIT * np.maximum(0.0, time_left), 0.0)
 
 
+def _reward_v1(
+    obs: np.ndarray,
+    yaw_rate: np.ndarray,
+    sideslip: np.ndarray,
+    mu: np.ndarray,
+    action: np.ndarray,
+    dt: float,
+    terminated: np.ndarray,
+    time_left: np.ndarray,
+) -> np.ndarray:
+    """The reward of :class:`YawControlEnvV1` (its docstring has the formula), per env."""
+    beta_max = np.arctan(0.02 * mu * GRAVITY_MPS2)
+    excess = np.maximum(0.0, np.abs(sideslip) - beta_max)
+    cost = (
+        excess**2 / 0.01**2
+        + 0.1 * np.sum(action * action, axis=-1)
+        + 0.5 * np.sum(np.abs(action), axis=-1)
+    )
+    # The lateral acceleration the car makes towards the driver's steering, as a share of
+    # what the road can give, counted in full from a steering-wheel angle of 0.1 rad (below
+    # it in proportion: driving straight, the sign of a sensor's bias earns nothing).
+    delta = obs[..., 5]
+    response = np.clip(obs[..., 4] * np.sign(delta) / (mu * GRAVITY_MPS2), 0.0, 1.0)
+    response = response * np.minimum(1.0, np.abs(delta) / 0.1)
+    reward = -dt * (np.minimum(cost, COST_LIMIT) - response)
+    # Ending early never pays: the bonus is at most 1 per second, the limit's cost 10.
+    return reward - np.where(terminated, COST_LIMIT * np.maximum(0.0, time_left), 0.0)
+
+
 #: The ending codes of ``_core.EpisodeBatch.packed``.
 _ENDINGS = (None, "completed", "finished", "spun", "left_course")
 
@@ -66,7 +95,7 @@ _AMPLITUDE_MANEUVERS = ("sine_with_dwell", "random_steer")
 DEFAULT_MANEUVERS = ("lane_change", "sine_with_dwell", "random_steer")
 
 #: What ``reset(options=...)`` may fix.
-_RESET_OPTIONS = ("maneuver", "speed_kmh", "mu", "amplitude_factor")
+_RESET_OPTIONS = ("maneuver", "speed_kmh", "mu", "amplitude_factor", "mirrored")
 
 
 def _draw(
@@ -76,9 +105,12 @@ def _draw(
     mu: Tuple[float, float],
     amplitude_factor: Tuple[float, float],
     fixed: Dict[str, Any],
+    mirror: bool = False,
 ) -> Dict[str, Any]:
     """One episode's maneuver, speed (km/h), road friction, steering amplitude factor (None
-    for maneuvers without one) and seed (of the sensors, and of the random steering): drawn from ``rng`` unless ``fixed`` has them."""
+    for maneuvers without one), seed (of the sensors, and of the random steering) and, with
+    ``mirror``, whether it is the mirror image (steering right for left; drawn last, with
+    probability 1/2): drawn from ``rng`` unless ``fixed`` has them."""
     maneuver = fixed.get("maneuver") or maneuvers[int(rng.integers(len(maneuvers)))]
     speed = fixed.get("speed_kmh")
     speed = float(rng.uniform(*speed_kmh)) if speed is None else float(speed)
@@ -95,12 +127,17 @@ def _draw(
         amplitude = (
             float(rng.uniform(*amplitude_factor)) if amplitude is None else float(amplitude)
         )
+    seed = int(rng.integers(2**63 - 1))
+    mirrored = fixed.get("mirrored")
+    if mirrored is None:
+        mirrored = bool(rng.integers(2)) if mirror else False
     return {
         "maneuver": maneuver,
         "speed_kmh": speed,
         "mu": friction,
         "amplitude_factor": amplitude,
-        "seed": int(rng.integers(2**63 - 1)),
+        "seed": seed,
+        "mirrored": bool(mirrored),
     }
 
 
@@ -184,6 +221,16 @@ class YawControlEnv(gym.Env):
 
     metadata: Dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 25}
 
+    #: Whether episodes are drawn mirrored half of the time (v1 on).
+    mirror_episodes = False
+
+    @staticmethod
+    def reward(obs, yaw_rate, sideslip, mu, action, dt, terminated, time_left):  # type: ignore[no-untyped-def]
+        """This version's reward per env (see the class docstring) from the observation
+        (float64; the yaw-rate reference in it), the true yaw rate and sideslip, the road's
+        friction, the action, the step's length, and how the episode stands."""
+        return _reward(yaw_rate, obs[..., 2], sideslip, mu, action, dt, terminated, time_left)
+
     def __init__(
         self,
         vehicle: str = "seed_car",
@@ -225,12 +272,14 @@ class YawControlEnv(gym.Env):
         mu: float,
         seed: int,
         amplitude_factor: Optional[float] = None,
+        mirrored: bool = False,
     ) -> None:
         self._episode = _core.Episode(
             maneuver,
             self.vehicle,
             speed_kmh=speed_kmh,
             mu=mu,
+            mirrored=mirrored,
             sensors=self.sensors,
             seed=seed,
             control_rate_hz=self.control_rate_hz,
@@ -259,10 +308,20 @@ class YawControlEnv(gym.Env):
         super().reset(seed=seed)
         fixed = _fixed_options(options)
         d = _draw(
-            self.np_random, self.maneuvers, self.speed_kmh, self.mu, self.amplitude_factor, fixed
+            self.np_random,
+            self.maneuvers,
+            self.speed_kmh,
+            self.mu,
+            self.amplitude_factor,
+            fixed,
+            self.mirror_episodes,
         )
-        self._start(d["maneuver"], d["speed_kmh"], d["mu"], d["seed"], d["amplitude_factor"])
+        self._start(
+            d["maneuver"], d["speed_kmh"], d["mu"], d["seed"], d["amplitude_factor"], d["mirrored"]
+        )
         info = {k: d[k] for k in ("maneuver", "speed_kmh", "mu")}
+        if self.mirror_episodes or d["mirrored"]:
+            info["mirrored"] = d["mirrored"]
         if d["amplitude_factor"] is not None:
             info["amplitude_factor"] = d["amplitude_factor"]
         return self._observation(), info
@@ -279,9 +338,9 @@ class YawControlEnv(gym.Env):
         terminated = ending in ("spun", "left_course")
         # The reference from the observation (what the agent sees), the errors from the truth.
         reward = float(
-            _reward(
+            self.reward(
+                obs.astype(np.float64),
                 np.float64(truth["yaw_rate_radps"]),
-                np.float64(obs[2]),
                 np.float64(truth["sideslip_rad"]),
                 np.float64(self._mu),
                 a,
@@ -321,6 +380,10 @@ class YawControlVectorEnv(VectorEnv):
     """
 
     metadata: Dict[str, Any] = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+
+    #: As :class:`YawControlEnv`'s.
+    mirror_episodes = YawControlEnv.mirror_episodes
+    reward = staticmethod(YawControlEnv.reward)
 
     def __init__(
         self,
@@ -380,9 +443,16 @@ class YawControlVectorEnv(VectorEnv):
             self.mu,
             self.amplitude_factor,
             self._fixed,
+            self.mirror_episodes,
         )
         self._batch.reset(
-            i, d["maneuver"], d["speed_kmh"], d["mu"], d["seed"], d["amplitude_factor"]
+            i,
+            d["maneuver"],
+            d["speed_kmh"],
+            d["mu"],
+            d["seed"],
+            d["amplitude_factor"],
+            d["mirrored"],
         )
         self._mu[i] = d["mu"]
 
@@ -424,9 +494,9 @@ class YawControlVectorEnv(VectorEnv):
         ended = (code > 0) & ~resetting
         terminated = ended & (code >= 3)
         truncated = ended & ~terminated
-        rewards = _reward(
+        rewards = self.reward(
+            obs.astype(np.float64),
             packed[:, 11],
-            obs[:, 2].astype(np.float64),
             packed[:, 12],
             self._mu,
             a,
@@ -456,3 +526,42 @@ class YawControlVectorEnv(VectorEnv):
         if self.autoreset_mode == AutoresetMode.NEXT_STEP:
             self._autoreset = terminated | truncated
         return obs, rewards, terminated, truncated, info
+
+
+class YawControlEnvV1(YawControlEnv):
+    """``yawlab/YawControl-v1``: :class:`YawControlEnv` with the two changes that let a
+    trained policy pass the FMVSS 126 sine with dwell on dry and slippery roads.
+
+    - Every episode is the maneuver or its mirror image with probability 1/2 (the sine
+      with dwell steering right first, the lane change to the right; drawn after the seed,
+      ``info["mirrored"]``, and the ``mirrored`` reset option fixes it). v0 runs every
+      maneuver as the catalogue has it, so a policy never saw the standard's other side.
+    - The reward judges what the standard judges, stability and responsiveness, rather than
+      the yaw rate's distance to the single-track reference (which on a slippery road is the
+      friction-limited yaw rate: tracking it there means braking the lateral response away,
+      which FMVSS 126's displacement criterion fails). Per control step of length dt (s),
+      with the true sideslip beta, its bound beta_max = atan(0.02 mu g), the action a, the
+      measured a_y and the steering-wheel angle delta (the observation's)::
+
+          cost = max(0, |beta| - beta_max)^2 / 0.01^2 + 0.1 * sum(a^2) + 0.5 * sum(|a|)
+          response = clip(a_y * sign(delta) / (mu g), 0, 1) * min(1, |delta| / 0.1 rad)
+          reward = -dt * (min(cost, COST_LIMIT) - response)
+
+      and, when the car spins or leaves the course, ``-COST_LIMIT`` times the time left of
+      the run's duration, as in v0 (the response bonus is at most 1 per second, so ending
+      early never pays). The linear effort term keeps a residual policy
+      (``base_controller``) at zero where acting does not pay.
+
+    Observation, action, options and the rest are v0's.
+    """
+
+    mirror_episodes = True
+    reward = staticmethod(_reward_v1)
+
+
+class YawControlVectorEnvV1(YawControlVectorEnv):
+    """The native vector env of ``yawlab/YawControl-v1`` (:class:`YawControlEnvV1`'s
+    episodes and reward; otherwise :class:`YawControlVectorEnv`)."""
+
+    mirror_episodes = True
+    reward = staticmethod(_reward_v1)

@@ -157,15 +157,21 @@ def series_table(columns: Dict[str, Sequence[SeriesRow]]) -> str:
     return "\n".join(lines)
 
 
-def report(policy: Policy, label: str, env_kwargs: Dict[str, Any]) -> str:
+def report(
+    policy: Policy,
+    label: str,
+    env_kwargs: Dict[str, Any],
+    env_id: str = "yawlab/YawControl-v0",
+) -> str:
     """What the training examples print for a trained ``policy``: its held-out mean return
-    beside the passive car's and the PID ESC's (episodes made with ``env_kwargs``), then the
+    beside the passive car's and the PID ESC's (episodes of ``env_id`` made with
+    ``env_kwargs``), then the
     sine-with-dwell series on the dry road and on mu 0.5 beside the passive car and the PID
     ESC."""
-    learned = held_out_return(policy, **env_kwargs)
+    learned = held_out_return(policy, env_id, **env_kwargs)
     kwargs = {k: v for k, v in env_kwargs.items() if k != "base_controller"}
-    passive = held_out_return(_Zeros(), **kwargs)
-    pid = held_out_return(_Zeros("pid"), **kwargs)
+    passive = held_out_return(_Zeros(), env_id, **kwargs)
+    pid = held_out_return(_Zeros("pid"), env_id, **kwargs)
     lines = [
         f"held-out mean return: {label} {learned:.2f}, passive {passive:.2f}, pid {pid:.2f}"
     ]

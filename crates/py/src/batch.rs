@@ -75,8 +75,11 @@ impl EpisodeBatch {
     }
 
     /// (Re)start slot `i` with `maneuver` at `speed_kmh` on a road of friction `mu`, its
-    /// sensors seeded by `seed` (and the sine with dwell's `amplitude_factor`).
-    #[pyo3(signature = (i, maneuver, speed_kmh, mu, seed, amplitude_factor = None))]
+    /// sensors seeded by `seed` (and the sine with dwell's `amplitude_factor`), or its mirror
+    /// image with `mirrored` (the steering, and a split road, left for right).
+    #[pyo3(signature = (i, maneuver, speed_kmh, mu, seed, amplitude_factor = None,
+        mirrored = false))]
+    #[allow(clippy::too_many_arguments)]
     fn reset(
         &mut self,
         i: usize,
@@ -85,6 +88,7 @@ impl EpisodeBatch {
         mu: f64,
         seed: u64,
         amplitude_factor: Option<f64>,
+        mirrored: bool,
     ) -> PyResult<()> {
         let n = self.episodes.len();
         let slot = self
@@ -96,7 +100,7 @@ impl EpisodeBatch {
             speed_kmh: Some(speed_kmh),
             mu: Some(mu),
             split_mu: None,
-            mirrored: false,
+            mirrored,
             duration_s: None,
             sensors: self.sensors.clone(),
             seed,

@@ -95,7 +95,7 @@ pub(crate) fn run_maneuver<'py>(
     };
     // The same checks and maneuver as an episode's.
     let (m, settings) = AgentEpisode::maneuver_and_settings(&car, &spec)?;
-    // (The controllers are not Send, so the run holds the GIL.)
+    // (The run holds the GIL.)
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         run(&car, m.as_ref(), ctrl.as_mut(), &settings)
     }));
