@@ -133,6 +133,8 @@ def test_a_bad_base_controller_is_refused():
         _core.EpisodeBatch(2, base_controller="nope")
     with pytest.raises(ValueError, match="runs at 100 Hz: control_rate_hz must be the same"):
         _core.Episode("lane_change", base_controller="pid", control_rate_hz=50.0)
+    with pytest.raises(ValueError, match="base_controller is for a Python policy"):
+        yawlab.run_maneuver("lane_change", "pid", base_controller="pid")
     with pytest.raises(ValueError, match="base_controller"):
         YawControlEnv(base_controller="nope")
     with pytest.raises(ValueError, match="base_controller"):

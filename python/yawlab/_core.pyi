@@ -124,6 +124,7 @@ class EpisodeBatch:
         seed: int,
         amplitude_factor: Optional[float] = None,
         mirrored: bool = False,
+        split_mu: Optional[Tuple[float, float]] = None,
     ) -> None: ...
     def step(
         self, actions: npt.NDArray[np.float64], step: Optional[List[bool]] = None

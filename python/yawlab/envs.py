@@ -95,7 +95,13 @@ _AMPLITUDE_MANEUVERS = ("sine_with_dwell", "random_steer")
 DEFAULT_MANEUVERS = ("lane_change", "sine_with_dwell", "random_steer")
 
 #: What ``reset(options=...)`` may fix.
-_RESET_OPTIONS = ("maneuver", "speed_kmh", "mu", "amplitude_factor", "mirrored")
+_RESET_OPTIONS = ("maneuver", "speed_kmh", "mu", "amplitude_factor", "mirrored", "split_mu")
+
+#: The maneuvers a v1 episode is drawn from by default: v0's and the ISO 14512 braking.
+DEFAULT_MANEUVERS_V1 = DEFAULT_MANEUVERS + ("split_mu_braking",)
+
+#: The low side's friction of a v1 episode on a split road is drawn from this range.
+SPLIT_LOW_MU = (0.1, 0.3)
 
 
 def _draw(
@@ -106,11 +112,15 @@ def _draw(
     amplitude_factor: Tuple[float, float],
     fixed: Dict[str, Any],
     mirror: bool = False,
+    split_share: float = 0.0,
 ) -> Dict[str, Any]:
     """One episode's maneuver, speed (km/h), road friction, steering amplitude factor (None
     for maneuvers without one), seed (of the sensors, and of the random steering) and, with
-    ``mirror``, whether it is the mirror image (steering right for left; drawn last, with
-    probability 1/2): drawn from ``rng`` unless ``fixed`` has them."""
+    ``mirror``, whether it is the mirror image (steering right for left; drawn after the
+    seed, with probability 1/2), and with ``split_share`` > 0, whether the road is split
+    (with that probability; drawn last): (mu, low) left and right, low from
+    :data:`SPLIT_LOW_MU` (mirrored: right and left); otherwise ``split_mu`` is None. Drawn
+    from ``rng`` unless ``fixed`` has them."""
     maneuver = fixed.get("maneuver") or maneuvers[int(rng.integers(len(maneuvers)))]
     speed = fixed.get("speed_kmh")
     speed = float(rng.uniform(*speed_kmh)) if speed is None else float(speed)
@@ -131,6 +141,13 @@ def _draw(
     mirrored = fixed.get("mirrored")
     if mirrored is None:
         mirrored = bool(rng.integers(2)) if mirror else False
+    if "split_mu" in fixed:
+        split = fixed["split_mu"]
+        split = None if split is None else (float(split[0]), float(split[1]))
+    elif split_share > 0 and rng.uniform() < split_share:
+        split = (friction, float(rng.uniform(*SPLIT_LOW_MU)))
+    else:
+        split = None
     return {
         "maneuver": maneuver,
         "speed_kmh": speed,
@@ -138,6 +155,7 @@ def _draw(
         "amplitude_factor": amplitude,
         "seed": seed,
         "mirrored": bool(mirrored),
+        "split_mu": split,
     }
 
 
@@ -221,8 +239,11 @@ class YawControlEnv(gym.Env):
 
     metadata: Dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 25}
 
-    #: Whether episodes are drawn mirrored half of the time (v1 on).
+    #: Whether episodes are drawn mirrored half of the time, the share of them drawn on a
+    #: split road, and the maneuvers drawn from unless ``maneuvers`` is given (v1 differs).
     mirror_episodes = False
+    split_share = 0.0
+    default_maneuvers = DEFAULT_MANEUVERS
 
     @staticmethod
     def reward(obs, yaw_rate, sideslip, mu, action, dt, terminated, time_left):  # type: ignore[no-untyped-def]
@@ -234,7 +255,7 @@ class YawControlEnv(gym.Env):
     def __init__(
         self,
         vehicle: str = "seed_car",
-        maneuvers: Sequence[str] = DEFAULT_MANEUVERS,
+        maneuvers: Optional[Sequence[str]] = None,
         speed_kmh: Tuple[float, float] = (60.0, 100.0),
         mu: Tuple[float, float] = (0.5, 1.0),
         sensors: str = "production",
@@ -246,6 +267,8 @@ class YawControlEnv(gym.Env):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
         self.render_mode = render_mode
+        if maneuvers is None:
+            maneuvers = self.default_maneuvers
         if not maneuvers:
             raise ValueError("maneuvers must name at least one maneuver")
         _check_ranges(speed_kmh, mu, amplitude_factor)
@@ -273,12 +296,14 @@ class YawControlEnv(gym.Env):
         seed: int,
         amplitude_factor: Optional[float] = None,
         mirrored: bool = False,
+        split_mu: Optional[Tuple[float, float]] = None,
     ) -> None:
         self._episode = _core.Episode(
             maneuver,
             self.vehicle,
             speed_kmh=speed_kmh,
-            mu=mu,
+            mu=None if split_mu else mu,
+            split_mu=split_mu,
             mirrored=mirrored,
             sensors=self.sensors,
             seed=seed,
@@ -288,7 +313,8 @@ class YawControlEnv(gym.Env):
             record_every=0,
             base_controller=self.base_controller,
         )
-        self._mu = mu
+        # The reward's friction: the lower side's on a split road.
+        self._mu = min(split_mu) if split_mu else mu
 
     def _observation(self) -> np.ndarray:
         assert self._episode is not None
@@ -315,13 +341,22 @@ class YawControlEnv(gym.Env):
             self.amplitude_factor,
             fixed,
             self.mirror_episodes,
+            self.split_share,
         )
         self._start(
-            d["maneuver"], d["speed_kmh"], d["mu"], d["seed"], d["amplitude_factor"], d["mirrored"]
+            d["maneuver"],
+            d["speed_kmh"],
+            d["mu"],
+            d["seed"],
+            d["amplitude_factor"],
+            d["mirrored"],
+            d["split_mu"],
         )
         info = {k: d[k] for k in ("maneuver", "speed_kmh", "mu")}
         if self.mirror_episodes or d["mirrored"]:
             info["mirrored"] = d["mirrored"]
+        if self.split_share > 0 or d["split_mu"] is not None:
+            info["split_mu"] = d["split_mu"]
         if d["amplitude_factor"] is not None:
             info["amplitude_factor"] = d["amplitude_factor"]
         return self._observation(), info
@@ -383,13 +418,15 @@ class YawControlVectorEnv(VectorEnv):
 
     #: As :class:`YawControlEnv`'s.
     mirror_episodes = YawControlEnv.mirror_episodes
+    split_share = YawControlEnv.split_share
+    default_maneuvers = YawControlEnv.default_maneuvers
     reward = staticmethod(YawControlEnv.reward)
 
     def __init__(
         self,
         num_envs: int = 1,
         vehicle: str = "seed_car",
-        maneuvers: Sequence[str] = DEFAULT_MANEUVERS,
+        maneuvers: Optional[Sequence[str]] = None,
         speed_kmh: Tuple[float, float] = (60.0, 100.0),
         mu: Tuple[float, float] = (0.5, 1.0),
         sensors: str = "production",
@@ -407,6 +444,8 @@ class YawControlVectorEnv(VectorEnv):
         self.metadata = {**self.metadata, "autoreset_mode": autoreset_mode}
         if num_envs < 1:
             raise ValueError(f"num_envs must be at least 1, not {num_envs}")
+        if maneuvers is None:
+            maneuvers = self.default_maneuvers
         if not maneuvers:
             raise ValueError("maneuvers must name at least one maneuver")
         _check_ranges(speed_kmh, mu, amplitude_factor)
@@ -444,6 +483,7 @@ class YawControlVectorEnv(VectorEnv):
             self.amplitude_factor,
             self._fixed,
             self.mirror_episodes,
+            self.split_share,
         )
         self._batch.reset(
             i,
@@ -453,8 +493,9 @@ class YawControlVectorEnv(VectorEnv):
             d["seed"],
             d["amplitude_factor"],
             d["mirrored"],
+            d["split_mu"],
         )
-        self._mu[i] = d["mu"]
+        self._mu[i] = min(d["split_mu"]) if d["split_mu"] else d["mu"]
 
     def _observations(self, packed: np.ndarray) -> np.ndarray:
         obs = packed[:, :11].astype(np.float32)
@@ -536,6 +577,12 @@ class YawControlEnvV1(YawControlEnv):
       with dwell steering right first, the lane change to the right; drawn after the seed,
       ``info["mirrored"]``, and the ``mirrored`` reset option fixes it). v0 runs every
       maneuver as the catalogue has it, so a policy never saw the standard's other side.
+    - A quarter of the episodes run on a split road: the drawn mu on the left, a low side
+      from :data:`SPLIT_LOW_MU` on the right (mirrored: the other way round;
+      ``info["split_mu"]``, and the ``split_mu`` reset option fixes it, None for a uniform
+      road), and the maneuvers include the ISO 14512 split-mu braking
+      (:data:`DEFAULT_MANEUVERS_V1`): a policy that never saw hard braking or unequal
+      friction is not known to do no harm there. The reward's mu is the lower side's.
     - The reward judges what the standard judges, stability and responsiveness, rather than
       the yaw rate's distance to the single-track reference (which on a slippery road is the
       friction-limited yaw rate: tracking it there means braking the lateral response away,
@@ -556,6 +603,8 @@ class YawControlEnvV1(YawControlEnv):
     """
 
     mirror_episodes = True
+    split_share = 0.25
+    default_maneuvers = DEFAULT_MANEUVERS_V1
     reward = staticmethod(_reward_v1)
 
 
@@ -564,4 +613,6 @@ class YawControlVectorEnvV1(YawControlVectorEnv):
     episodes and reward; otherwise :class:`YawControlVectorEnv`)."""
 
     mirror_episodes = True
+    split_share = 0.25
+    default_maneuvers = DEFAULT_MANEUVERS_V1
     reward = staticmethod(_reward_v1)

@@ -15,6 +15,7 @@ and it is a policy wherever yawlab takes one (:func:`yawlab.run_maneuver`,
 :meth:`MlpPolicy.from_sb3` exports a Stable-Baselines3 PPO model (its deterministic action:
 the Gaussian's mean, clipped to the action space) with its ``VecNormalize`` statistics;
 :meth:`MlpPolicy.save` and :meth:`MlpPolicy.load` keep it in one ``.npz`` file.
+:func:`pretrained` loads a policy shipped with yawlab (:data:`PRETRAINED`).
 """
 
 from __future__ import annotations
@@ -28,6 +29,16 @@ import numpy as np
 from .envs import _OBS_HIGH, _OBS_LOW
 
 _ACTIVATIONS = {"tanh": np.tanh, "relu": lambda x: np.maximum(x, 0.0)}
+
+#: The policies shipped with yawlab (``yawlab/pretrained/<name>.npz``), by name, with how
+#: each was trained (``MlpPolicy.meta`` has the details).
+PRETRAINED = {
+    "yawcontrol_v1_residual_pid": (
+        "Stable-Baselines3 PPO on yawlab/YawControl-v1 as a residual of the PID ESC, seed car: "
+        "python/examples/train_ppo.py --base-controller pid --log-std-init -2 "
+        "--timesteps 2000000"
+    ),
+}
 
 
 class MlpPolicy:
@@ -189,3 +200,10 @@ class MlpPolicy:
         except (KeyError, ValueError, TypeError, OSError) as e:
             raise ValueError(f"{path}: not a yawlab policy file ({e})") from e
 
+
+
+def pretrained(name: str = "yawcontrol_v1_residual_pid") -> MlpPolicy:
+    """A policy shipped with yawlab, by its name in :data:`PRETRAINED`."""
+    if name not in PRETRAINED:
+        raise ValueError(f"no pretrained policy {name!r}; there are {sorted(PRETRAINED)}")
+    return MlpPolicy.load(Path(__file__).parent / "pretrained" / f"{name}.npz")

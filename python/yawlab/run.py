@@ -39,6 +39,9 @@ def run_maneuver(
     DataFrame with ``dataframe=True``), ``simulated_s``.
     """
     if isinstance(controller, str):
+        if options.get("base_controller") is not None:
+            raise ValueError("base_controller is for a Python policy; a Rust controller runs alone")
+        options.pop("base_controller", None)
         out = dict(_core.run_maneuver(name, controller, vehicle, config=config, **options))
     else:
         if config is not None:

@@ -76,9 +76,10 @@ impl EpisodeBatch {
 
     /// (Re)start slot `i` with `maneuver` at `speed_kmh` on a road of friction `mu`, its
     /// sensors seeded by `seed` (and the sine with dwell's `amplitude_factor`), or its mirror
-    /// image with `mirrored` (the steering, and a split road, left for right).
+    /// image with `mirrored` (the steering, and a split road, left for right); with
+    /// `split_mu` (left, right) the road is split along the course instead of `mu` all over.
     #[pyo3(signature = (i, maneuver, speed_kmh, mu, seed, amplitude_factor = None,
-        mirrored = false))]
+        mirrored = false, split_mu = None))]
     #[allow(clippy::too_many_arguments)]
     fn reset(
         &mut self,
@@ -89,6 +90,7 @@ impl EpisodeBatch {
         seed: u64,
         amplitude_factor: Option<f64>,
         mirrored: bool,
+        split_mu: Option<(f64, f64)>,
     ) -> PyResult<()> {
         let n = self.episodes.len();
         let slot = self
@@ -98,8 +100,8 @@ impl EpisodeBatch {
         let spec = EpisodeSpec {
             maneuver: maneuver.to_string(),
             speed_kmh: Some(speed_kmh),
-            mu: Some(mu),
-            split_mu: None,
+            mu: if split_mu.is_some() { None } else { Some(mu) },
+            split_mu,
             mirrored,
             duration_s: None,
             sensors: self.sensors.clone(),
