@@ -33,6 +33,9 @@ def zero_policy(base_controller):
     [
         ("sine_with_dwell", dict(mu=0.5, amplitude_factor=5.0, seed=3)),
         ("lane_change", dict(mu=1.0, seed=4)),
+        # The driver brakes hard and the PID releases the low side's brake (a negative
+        # brake torque change): zeros keep the release.
+        ("split_mu_braking", dict(seed=1)),
     ],
 )
 def test_zero_action_over_the_pid_is_the_pid(maneuver, options):
@@ -44,7 +47,7 @@ def test_zero_action_over_the_pid_is_the_pid(maneuver, options):
         assert np.array_equal(residual["trace"][name], column), name
     assert residual["metrics"] == pid["metrics"]
     # The PID did act (the comparison is not of two passive cars).
-    assert max(pid["trace"][f"brake_delta_{w}_nm"].max() for w in WHEELS) > 100.0
+    assert max(np.abs(pid["trace"][f"brake_delta_{w}_nm"]).max() for w in WHEELS) > 100.0
 
 
 def test_the_native_batch_steps_the_base_as_one_episode_does():

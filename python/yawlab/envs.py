@@ -219,10 +219,10 @@ class YawControlEnv(gym.Env):
     share of its motor's (nothing without a motor). With ``base_controller`` (a Rust
     controller's name, ``"pid"``, ``"lqr"`` or ``"mpc"``, with its default parameters, run
     at ``control_rate_hz``) the agent is a residual policy: its action is added to that
-    controller's command at every step (per wheel, the brake torque change is
-    max(0, base brake - a brake_max) and the drive's base drive + max(0, a) drive_max, so a
-    positive value takes back the base's braking), and an action of zeros drives the car as
-    the base controller alone does. The reward's effort term is the action's, the residual.
+    controller's command at every step (per wheel, a negative value adds braking to the
+    base's, a positive one takes back the braking the base adds, never its release of the
+    driver's brake, and drives a wheel with a motor), and an action of zeros drives the car
+    as the base controller alone does. The reward's effort term is the action's, the residual.
 
     Reward per control step of length dt (s), with the true yaw rate r, reference r_ref,
     sideslip beta, its bound beta_max = atan(0.02 mu g) (Rajamani, sec. 8) and action a::

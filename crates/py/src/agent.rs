@@ -131,16 +131,22 @@ impl AgentIo {
     }
 
     /// The actuator command of a checked action added to a base controller's command
-    /// (a residual policy): per wheel, the brake torque change is
-    /// max(0, base brake - a brake_max) and the drive torque change base drive +
-    /// max(0, a) drive_max, so a negative value brakes more and a positive one takes back the
-    /// base's braking (and drives a wheel with a motor); the base's steering addition is
-    /// kept. With no base command this is [`AgentIo::command`].
+    /// (a residual policy): per wheel, a negative value adds braking (its share of the
+    /// brake's largest torque) to the base's brake torque change, and a positive one takes
+    /// back as much of the braking the base adds (never its release of the driver's brake,
+    /// a negative change) and drives a wheel with a motor (its share of the motor's largest
+    /// torque, added to the base's drive torque change); the base's steering addition is
+    /// kept. An action of zeros gives the base's command; with no base command this is
+    /// [`AgentIo::command`].
     pub(crate) fn command_over(&self, base: &ActuatorCommand, a: &[f64]) -> ActuatorCommand {
         let mut command = *base;
         for (i, &ai) in a.iter().enumerate() {
-            command.brake_torque_delta_nm[i] =
-                (base.brake_torque_delta_nm[i] - ai * self.brake_max_nm[i]).max(0.0);
+            let brake = base.brake_torque_delta_nm[i];
+            command.brake_torque_delta_nm[i] = if ai < 0.0 {
+                brake - ai * self.brake_max_nm[i]
+            } else {
+                brake - (ai * self.brake_max_nm[i]).min(brake.max(0.0))
+            };
             command.drive_torque_delta_nm[i] =
                 base.drive_torque_delta_nm[i] + ai.max(0.0) * self.drive_max_nm[i];
         }

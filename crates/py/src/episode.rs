@@ -366,8 +366,9 @@ impl Episode {
     /// (body length x width about the CG) passes over (`cones_hit`). With `base_controller`
     /// (a Rust controller's name: "pid", "lqr", "mpc", with its default parameters, run at
     /// `control_rate_hz`) the action is added to that controller's command at every step,
-    /// as a residual policy's is: per wheel, the brake torque change is
-    /// max(0, base brake - a brake_max), the drive's base drive + max(0, a) drive_max.
+    /// as a residual policy's is: per wheel, a negative value adds braking to the base's,
+    /// a positive one takes back the braking the base adds (not its release of the driver's
+    /// brake) and drives a wheel with a motor; zeros give the base controller's command.
     #[new]
     #[pyo3(signature = (maneuver, vehicle = "seed_car", *, speed_kmh = None, mu = None,
         split_mu = None, mirrored = false, duration_s = None, sensors = "production", seed = 0,
