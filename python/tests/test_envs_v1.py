@@ -1,6 +1,6 @@
 """yawlab/YawControl-v1: Gymnasium's checker, mirrored episodes (drawn half of the time,
-fixed by the option), split roads (a quarter of the episodes), and the reward against its
-formula computed by hand; v0 unchanged."""
+fixed by the option), split roads (``split_share`` of the episodes, or fixed by the
+option), and the reward against its formula computed by hand; v0 unchanged."""
 
 from __future__ import annotations
 
@@ -36,8 +36,8 @@ def test_half_the_episodes_are_mirrored():
         assert {k: v for k, v in info1.items() if k not in ("mirrored", "split_mu")} == info0
 
 
-def test_a_quarter_of_the_episodes_run_on_a_split_road():
-    env = gym.make("yawlab/YawControl-v1")
+def test_split_share_of_the_episodes_run_on_a_split_road():
+    env = gym.make("yawlab/YawControl-v1", split_share=0.25)
     infos = [env.reset(seed=s)[1] for s in range(200)]
     split = [i for i in infos if i["split_mu"] is not None]
     # Binomial(200, 1/4): 50 +- 6; outside 25..75 has probability < 1e-4.
@@ -45,8 +45,15 @@ def test_a_quarter_of_the_episodes_run_on_a_split_road():
     for i in split:
         high, low = i["split_mu"]
         assert high == i["mu"] and SPLIT_LOW_MU[0] <= low <= SPLIT_LOW_MU[1]
-    assert "split_mu_braking" in {i["maneuver"] for i in infos}
-    # The option fixes it, None for a uniform road.
+    assert "split_mu" not in gym.make("yawlab/YawControl-v1").reset(seed=0)[1]
+    with pytest.raises(ValueError, match="split_share must be within"):
+        gym.make("yawlab/YawControl-v1", split_share=1.5)
+    with pytest.raises(ValueError, match="split_share must be within"):
+        gym.make_vec("yawlab/YawControl-v1", num_envs=2, split_share=-0.1)
+    # The option fixes it, None for a uniform road; the vector env draws them too.
+    vec = gym.make_vec("yawlab/YawControl-v1", num_envs=8, split_share=1.0)
+    vec.reset(seed=0)
+    assert (vec.unwrapped._mu <= SPLIT_LOW_MU[1]).all()
     _, info = env.reset(seed=1, options={**SWD, "split_mu": (0.9, 0.2)})
     assert info["split_mu"] == (0.9, 0.2)
     _, info = env.reset(seed=1, options={**SWD, "split_mu": None})

@@ -97,10 +97,7 @@ DEFAULT_MANEUVERS = ("lane_change", "sine_with_dwell", "random_steer")
 #: What ``reset(options=...)`` may fix.
 _RESET_OPTIONS = ("maneuver", "speed_kmh", "mu", "amplitude_factor", "mirrored", "split_mu")
 
-#: The maneuvers a v1 episode is drawn from by default: v0's and the ISO 14512 braking.
-DEFAULT_MANEUVERS_V1 = DEFAULT_MANEUVERS + ("split_mu_braking",)
-
-#: The low side's friction of a v1 episode on a split road is drawn from this range.
+#: The low side's friction of an episode drawn on a split road (``split_share``).
 SPLIT_LOW_MU = (0.1, 0.3)
 
 
@@ -195,6 +192,12 @@ def _check_ranges(
             raise ValueError(f"{name} must be (low, high) with 0 < low <= high, not {(lo, hi)}")
 
 
+def _checked_share(share: float) -> float:
+    if not (0.0 <= share <= 1.0):
+        raise ValueError(f"split_share must be within [0, 1], not {share}")
+    return float(share)
+
+
 class YawControlEnv(gym.Env):
     """Keep a car that a driver steers through a maneuver on its yaw-rate reference.
 
@@ -204,8 +207,12 @@ class YawControlEnv(gym.Env):
     ``amplitude_factor`` (low, high) times A, FMVSS 126's A, the standard's 1.5 to 6.5; any
     catalogue maneuver can be named) at a speed drawn
     from ``speed_kmh`` (low, high) on a road whose friction is drawn from ``mu`` (low, high),
-    with ``vehicle`` (a preset name or a TOML file). ``reset(options=...)`` fixes any of
-    ``maneuver``, ``speed_kmh``, ``mu``, ``amplitude_factor`` for that episode.
+    with ``vehicle`` (a preset name or a TOML file). With ``split_share`` > 0 that share of
+    the episodes runs on a split road: the drawn mu on the left, a low side drawn from
+    :data:`SPLIT_LOW_MU` on the right (``info["split_mu"]``; the reward's mu is then the
+    lower side's). ``reset(options=...)`` fixes any of ``maneuver``, ``speed_kmh``, ``mu``,
+    ``amplitude_factor``, ``mirrored`` (the maneuver's mirror image, steering right for
+    left) and ``split_mu`` ((left, right), or None for a uniform road) for that episode.
 
     Observation (float32, 11): speed (m/s), yaw rate (rad/s), the single-track yaw-rate
     reference (rad/s), a_x, a_y (m/s^2), steering-wheel angle (rad), the four wheel speeds
@@ -239,11 +246,8 @@ class YawControlEnv(gym.Env):
 
     metadata: Dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 25}
 
-    #: Whether episodes are drawn mirrored half of the time, the share of them drawn on a
-    #: split road, and the maneuvers drawn from unless ``maneuvers`` is given (v1 differs).
+    #: Whether episodes are drawn mirrored half of the time (v1).
     mirror_episodes = False
-    split_share = 0.0
-    default_maneuvers = DEFAULT_MANEUVERS
 
     @staticmethod
     def reward(obs, yaw_rate, sideslip, mu, action, dt, terminated, time_left):  # type: ignore[no-untyped-def]
@@ -255,7 +259,7 @@ class YawControlEnv(gym.Env):
     def __init__(
         self,
         vehicle: str = "seed_car",
-        maneuvers: Optional[Sequence[str]] = None,
+        maneuvers: Sequence[str] = DEFAULT_MANEUVERS,
         speed_kmh: Tuple[float, float] = (60.0, 100.0),
         mu: Tuple[float, float] = (0.5, 1.0),
         sensors: str = "production",
@@ -263,15 +267,15 @@ class YawControlEnv(gym.Env):
         render_mode: Optional[str] = None,
         amplitude_factor: Tuple[float, float] = (1.5, 6.5),
         base_controller: Optional[str] = None,
+        split_share: float = 0.0,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
         self.render_mode = render_mode
-        if maneuvers is None:
-            maneuvers = self.default_maneuvers
         if not maneuvers:
             raise ValueError("maneuvers must name at least one maneuver")
         _check_ranges(speed_kmh, mu, amplitude_factor)
+        self.split_share = _checked_share(split_share)
         self.vehicle = vehicle
         self.maneuvers = tuple(maneuvers)
         self.speed_kmh = (float(speed_kmh[0]), float(speed_kmh[1]))
@@ -418,15 +422,13 @@ class YawControlVectorEnv(VectorEnv):
 
     #: As :class:`YawControlEnv`'s.
     mirror_episodes = YawControlEnv.mirror_episodes
-    split_share = YawControlEnv.split_share
-    default_maneuvers = YawControlEnv.default_maneuvers
     reward = staticmethod(YawControlEnv.reward)
 
     def __init__(
         self,
         num_envs: int = 1,
         vehicle: str = "seed_car",
-        maneuvers: Optional[Sequence[str]] = None,
+        maneuvers: Sequence[str] = DEFAULT_MANEUVERS,
         speed_kmh: Tuple[float, float] = (60.0, 100.0),
         mu: Tuple[float, float] = (0.5, 1.0),
         sensors: str = "production",
@@ -435,6 +437,7 @@ class YawControlVectorEnv(VectorEnv):
         amplitude_factor: Tuple[float, float] = (1.5, 6.5),
         autoreset_mode: Any = AutoresetMode.NEXT_STEP,
         base_controller: Optional[str] = None,
+        split_share: float = 0.0,
     ) -> None:
         modes = (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP)
         autoreset_mode = AutoresetMode(autoreset_mode)
@@ -444,11 +447,10 @@ class YawControlVectorEnv(VectorEnv):
         self.metadata = {**self.metadata, "autoreset_mode": autoreset_mode}
         if num_envs < 1:
             raise ValueError(f"num_envs must be at least 1, not {num_envs}")
-        if maneuvers is None:
-            maneuvers = self.default_maneuvers
         if not maneuvers:
             raise ValueError("maneuvers must name at least one maneuver")
         _check_ranges(speed_kmh, mu, amplitude_factor)
+        self.split_share = _checked_share(split_share)
         self.num_envs = int(num_envs)
         self.maneuvers = tuple(maneuvers)
         self.speed_kmh = (float(speed_kmh[0]), float(speed_kmh[1]))
@@ -577,12 +579,6 @@ class YawControlEnvV1(YawControlEnv):
       with dwell steering right first, the lane change to the right; drawn after the seed,
       ``info["mirrored"]``, and the ``mirrored`` reset option fixes it). v0 runs every
       maneuver as the catalogue has it, so a policy never saw the standard's other side.
-    - A quarter of the episodes run on a split road: the drawn mu on the left, a low side
-      from :data:`SPLIT_LOW_MU` on the right (mirrored: the other way round;
-      ``info["split_mu"]``, and the ``split_mu`` reset option fixes it, None for a uniform
-      road), and the maneuvers include the ISO 14512 split-mu braking
-      (:data:`DEFAULT_MANEUVERS_V1`): a policy that never saw hard braking or unequal
-      friction is not known to do no harm there. The reward's mu is the lower side's.
     - The reward judges what the standard judges, stability and responsiveness, rather than
       the yaw rate's distance to the single-track reference (which on a slippery road is the
       friction-limited yaw rate: tracking it there means braking the lateral response away,
@@ -603,8 +599,6 @@ class YawControlEnvV1(YawControlEnv):
     """
 
     mirror_episodes = True
-    split_share = 0.25
-    default_maneuvers = DEFAULT_MANEUVERS_V1
     reward = staticmethod(_reward_v1)
 
 
@@ -613,6 +607,4 @@ class YawControlVectorEnvV1(YawControlVectorEnv):
     episodes and reward; otherwise :class:`YawControlVectorEnv`)."""
 
     mirror_episodes = True
-    split_share = 0.25
-    default_maneuvers = DEFAULT_MANEUVERS_V1
     reward = staticmethod(_reward_v1)

@@ -36,7 +36,7 @@ PRETRAINED = {
     "yawcontrol_v1_residual_pid": (
         "Stable-Baselines3 PPO on yawlab/YawControl-v1 as a residual of the PID ESC, seed car: "
         "python/examples/train_ppo.py --base-controller pid --log-std-init -2 "
-        "--timesteps 2000000"
+        "--timesteps 2000000 --seed 0 (234 s of training here)"
     ),
 }
 
