@@ -34,6 +34,11 @@ _OBS_LOW = np.array([0, -5, -5, -30, -30, -20, -50, -50, -50, -50, -math.pi], np
 _OBS_HIGH = np.array([100, 5, 5, 30, 30, 20, 500, 500, 500, 500, math.pi], np.float32)
 
 
+def _sideslip_excess(sideslip: np.ndarray, mu: np.ndarray) -> np.ndarray:
+    """How far the sideslip (rad) is beyond its bound atan(0.02 mu g) (Rajamani, sec. 8)."""
+    return np.maximum(0.0, np.abs(sideslip) - np.arctan(0.02 * mu * GRAVITY_MPS2))
+
+
 def _reward(
     yaw_rate: np.ndarray,
     reference: np.ndarray,
@@ -45,8 +50,7 @@ def _reward(
     time_left: np.ndarray,
 ) -> np.ndarray:
     """The reward of :class:`YawControlEnv` (its docstring has the formula), per env."""
-    beta_max = np.arctan(0.02 * mu * GRAVITY_MPS2)
-    excess = np.maximum(0.0, np.abs(sideslip) - beta_max)
+    excess = _sideslip_excess(sideslip, mu)
     cost = (
         (yaw_rate - reference) ** 2 / 0.1**2
         + excess**2 / 0.01**2
@@ -67,8 +71,7 @@ def _reward_v1(
     time_left: np.ndarray,
 ) -> np.ndarray:
     """The reward of :class:`YawControlEnvV1` (its docstring has the formula), per env."""
-    beta_max = np.arctan(0.02 * mu * GRAVITY_MPS2)
-    excess = np.maximum(0.0, np.abs(sideslip) - beta_max)
+    excess = _sideslip_excess(sideslip, mu)
     cost = (
         excess**2 / 0.01**2
         + 0.1 * np.sum(action * action, axis=-1)
