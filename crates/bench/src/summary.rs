@@ -121,6 +121,10 @@ pub struct TimingInfo {
     pub realtime_factor: Option<f64>,
     /// Calls, mean and longest call of the controller, s.
     pub controller: ControllerTiming,
+    /// How a run paced to the wall clock (`maneuver --realtime`) kept to it: deadline
+    /// misses and the worst lateness (absent when the run was not paced).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pacing: Option<yawlab_sim::PacingReport>,
 }
 
 /// Size of the recorded trace.
@@ -312,6 +316,20 @@ pub fn write_table(s: &Summary, out: &mut dyn Write) -> io::Result<()> {
         None => "- (too fast to measure)".to_string(),
     };
     line(out, "rt factor", &factor)?;
+    if let Some(p) = &s.timing.pacing {
+        line(
+            out,
+            "paced",
+            &format!(
+                "{} x real time, {} steps, {} deadline misses, worst lateness {}, worst release delay {}",
+                p.speed,
+                p.steps,
+                p.deadline_misses,
+                micros(p.worst_lateness_s),
+                micros(p.worst_release_delay_s)
+            ),
+        )?;
+    }
     let c = &s.timing.controller;
     line(
         out,
@@ -621,6 +639,7 @@ pub fn summarise(ctx: &RunContext) -> Summary {
             wall_s: result.wall_s,
             realtime_factor: factor.is_finite().then_some(factor),
             controller: result.controller,
+            pacing: result.pacing,
         },
         trace: TraceInfo {
             samples: result.trace.len(),
@@ -810,6 +829,7 @@ mod tests {
                     median_s: 3.9e-8,
                     p99_s: 1.1e-7,
                 },
+                pacing: None,
             },
             trace: TraceInfo {
                 samples: 4214,

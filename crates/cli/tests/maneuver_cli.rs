@@ -542,3 +542,45 @@ fn ideal_sensors_give_the_true_sideslip_and_say_so() {
         }
     }
 }
+
+#[test]
+fn a_paced_run_takes_its_simulated_time_and_reports_its_lateness() {
+    // A 5 s step steer paced to real time (the software-in-the-loop mode).
+    let started = std::time::Instant::now();
+    let (out, text) = run_ok(
+        "paced",
+        &[
+            "step_steer",
+            "--duration",
+            "5",
+            "--realtime",
+            "--controller",
+            "pid",
+        ],
+    );
+    let wall = started.elapsed().as_secs_f64();
+    let s = summary_json(&out);
+    let timing = &s["timing"];
+    let simulated = timing["simulated_s"].as_f64().unwrap();
+    assert!((simulated - 5.0).abs() < 1e-9, "{simulated}");
+    // Paced, the run cannot be faster than the wall clock (the last step is released at
+    // 4.999 s); the process's own wall time includes it.
+    let run_wall = timing["wall_s"].as_f64().unwrap();
+    assert!(run_wall >= 4.999 && wall >= run_wall, "{run_wall} {wall}");
+    assert!(timing["realtime_factor"].as_f64().unwrap() <= 1.0003);
+    let p = &timing["pacing"];
+    assert_eq!(p["speed"].as_f64(), Some(1.0));
+    assert_eq!(p["steps"].as_u64(), Some(5001), "{p}");
+    let misses = p["deadline_misses"].as_u64().unwrap();
+    let worst = p["worst_lateness_s"].as_f64().unwrap();
+    assert!(misses <= 5001 && worst.is_finite() && worst >= 0.0, "{p}");
+    assert_eq!(misses == 0, worst == 0.0, "{p}");
+    assert!(p["worst_release_delay_s"].as_f64().unwrap() >= 0.0);
+    assert!(text.contains("deadline misses"), "{text}");
+    // Unpaced runs report no pacing; a bad speed is refused naming the option.
+    let (fast, _) = run_ok("unpaced", &["step_steer", "--duration", "0.5"]);
+    assert!(summary_json(&fast)["timing"].get("pacing").is_none());
+    let o = maneuver(&["step_steer", "--realtime", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--realtime"), "{}", stderr(&o));
+}

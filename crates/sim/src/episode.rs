@@ -19,6 +19,7 @@ use yawlab_vehicle::{Road, Vehicle, VehicleInput, VehicleOutputs, VehicleState, 
 use crate::controller::{ActuatorCommand, ControllerTelemetry, DriverRequest, Sensors};
 use crate::driver::Driver;
 use crate::maneuver::{Course, Ending, Maneuver, Report, SampleContext};
+use crate::pacing::{Pacer, PacingReport};
 use crate::runner::RunSettings;
 use crate::sensors::{SensorSet, Truth};
 use crate::trace::{SampleExtras, Trace};
@@ -95,6 +96,8 @@ pub struct Episode<V: Borrow<Vehicle>, M: ManeuverRef> {
     ending: Option<Ending>,
     /// The steering from outside, once [`Episode::steer`] took it from the driver.
     outside_steering: Option<OutsideSteering>,
+    /// With [`RunSettings::pace`]: the wall clock the plant steps are released against.
+    pacer: Option<Pacer>,
 }
 
 /// Steering given from outside the loop ([`Episode::steer`]): a steering robot turning the
@@ -145,6 +148,7 @@ impl<V: Borrow<Vehicle>, M: ManeuverRef> Episode<V, M> {
             )
         };
         let dt = settings.dt_s;
+        let settings_pace = settings.pace;
         let mut driver = driver;
         driver.reset();
         let control_every = ((1.0 / (control_rate_hz * dt)).round() as u64).max(1);
@@ -177,10 +181,16 @@ impl<V: Borrow<Vehicle>, M: ManeuverRef> Episode<V, M> {
             trace,
             ending: None,
             outside_steering: None,
+            pacer: settings_pace.map(|speed| Pacer::new(dt, speed)),
             road,
         };
         episode.advance_to_control_instant();
         episode
+    }
+
+    /// How a paced run kept to the wall clock so far (`None` unless [`RunSettings::pace`]).
+    pub fn pacing(&self) -> Option<PacingReport> {
+        self.pacer.as_ref().map(Pacer::report)
     }
 
     /// What the controller sees at the current control instant (the last one when the
@@ -338,7 +348,19 @@ impl<V: Borrow<Vehicle>, M: ManeuverRef> Episode<V, M> {
 
     /// One plant step with the driver's request and the held command, recorded; ends the
     /// run on a spin, on the maneuver's end check, or after the last sample.
+    /// One plant step, released at its wall-clock instant when the run is paced.
     fn plant_step(&mut self) {
+        let k = self.k;
+        if let Some(p) = self.pacer.as_mut() {
+            p.release(k);
+        }
+        self.plant_step_unpaced();
+        if let Some(p) = self.pacer.as_mut() {
+            p.ended(k);
+        }
+    }
+
+    fn plant_step_unpaced(&mut self) {
         let (request, command) = (&self.request, &self.command);
         let input = VehicleInput {
             steering_wheel_angle_rad: request.steering_wheel_angle_rad,

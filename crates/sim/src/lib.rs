@@ -19,6 +19,7 @@ mod controller;
 mod driver;
 mod episode;
 mod maneuver;
+pub mod pacing;
 mod path;
 pub mod reference_speed;
 mod runner;
@@ -32,6 +33,7 @@ pub use controller::{
 pub use driver::{Driver, Longitudinal, OpenLoop, PathFollower, SpeedController};
 pub use episode::{Episode, ManeuverRef, Observation};
 pub use maneuver::{Cone, Course, Ending, Maneuver, Metric, Report, SampleContext, Start};
+pub use pacing::PacingReport;
 pub use path::{Path, PathHint, Projection, LOCAL_SEARCH_RADIUS_M, LOCAL_SEARCH_SLACK};
 pub use runner::{run, ControllerTiming, RunResult, RunSettings};
 pub use sensors::{SensorModel, SensorSpec};

@@ -8,6 +8,7 @@ use yawlab_vehicle::{Road, Vehicle, DEFAULT_STEP_S};
 use crate::controller::Controller;
 use crate::episode::{Episode, Observation};
 use crate::maneuver::{Ending, Maneuver, Metric, Report};
+use crate::pacing::PacingReport;
 use crate::sensors::SensorModel;
 use crate::trace::Trace;
 
@@ -26,6 +27,10 @@ pub struct RunSettings {
     pub duration_s: Option<f64>,
     /// What the controller's sensors report (default: production sensors, seed 0).
     pub sensors: SensorModel,
+    /// Pace the plant steps to the wall clock at this many times real time (1: real
+    /// time; finite, > 0), for software in the loop ([`crate::pacing`]); `None` (the
+    /// default): as fast as the machine runs.
+    pub pace: Option<f64>,
 }
 
 impl Default for RunSettings {
@@ -37,6 +42,7 @@ impl Default for RunSettings {
             road: None,
             duration_s: None,
             sensors: SensorModel::default(),
+            pace: None,
         }
     }
 }
@@ -80,6 +86,8 @@ pub struct RunResult {
     /// The controller's own figures over the run ([`Controller::statistics`]), followed, when
     /// it has any, by what its trace channels show ([`Trace::controller_figures`]).
     pub controller_statistics: Vec<Metric>,
+    /// How a paced run ([`RunSettings::pace`]) kept to the wall clock; `None` unpaced.
+    pub pacing: Option<PacingReport>,
 }
 
 impl RunResult {
@@ -179,6 +187,7 @@ pub fn run(
         timing.p99_s = rank(0.99);
     }
     let duration_s = episode.duration_s();
+    let pacing = episode.pacing();
     let (trace, ending, simulated_s) = episode.finish();
     let report = maneuver.evaluate(vehicle, &trace, ending);
     let mut controller_statistics = controller.statistics();
@@ -195,5 +204,6 @@ pub fn run(
         wall_s,
         controller: timing,
         controller_statistics,
+        pacing,
     }
 }

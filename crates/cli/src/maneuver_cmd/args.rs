@@ -138,6 +138,12 @@ pub struct Cli {
           value_parser = clap::value_parser!(u64).range(1..))]
     pub record_every: u64,
 
+    /// Pace the plant steps to the wall clock, at SPEED times real time (default 1), for
+    /// software in the loop; the summary reports deadline misses and the worst lateness.
+    #[arg(long, value_name = "SPEED", num_args = 0..=1, default_missing_value = "1",
+          value_parser = parse_positive)]
+    pub realtime: Option<f64>,
+
     /// Output folder, created if needed [default: out/<MANEUVER>].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,

@@ -136,6 +136,7 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), CmdError> {
         record_every: usize::try_from(cli.record_every).unwrap_or(usize::MAX),
         duration_s: cli.duration,
         sensors: cli.sensors.model(cli.seed),
+        pace: cli.realtime,
         ..RunSettings::default()
     };
     let result = run_full(
