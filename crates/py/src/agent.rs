@@ -153,16 +153,9 @@ impl AgentIo {
         command
     }
 
-    /// The actuator command of a checked action.
+    /// The actuator command of a checked action (over no base command: the same values,
+    /// bit for bit, as each share of a wheel's brake or motor alone).
     pub(crate) fn command(&self, a: &[f64]) -> ActuatorCommand {
-        let mut command = ActuatorCommand::default();
-        for (i, &ai) in a.iter().enumerate() {
-            if ai < 0.0 {
-                command.brake_torque_delta_nm[i] = -ai * self.brake_max_nm[i];
-            } else {
-                command.drive_torque_delta_nm[i] = ai * self.drive_max_nm[i];
-            }
-        }
-        command
+        self.command_over(&ActuatorCommand::default(), a)
     }
 }

@@ -78,10 +78,7 @@ impl Controller for PyPolicy {
         })
         .and_then(|a| AgentIo::check_action(&a).map(|()| a));
         match action {
-            Ok(a) => match base {
-                Some(b) => self.io.command_over(&b, &a),
-                None => self.io.command(&a),
-            },
+            Ok(a) => self.io.command_over(&base.unwrap_or_default(), &a),
             // The runner turns a panic into the run's error cell, with this message.
             Err(e) => panic!("the Python controller '{}': {e}", self.name),
         }
