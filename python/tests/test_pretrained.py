@@ -2,7 +2,8 @@
 on yawlab/YawControl-v1 as a residual of the PID ESC. Judged side by side with the passive
 car and the PID alone: it passes the FMVSS 126 sine-with-dwell series on the seed car on
 the dry road and on mu 0.5 with four sensor seeds, where the passive car fails on mu 0.5;
-it acts (it is not the PID under another name); and where the PID completes a maneuver at
+it acts (it is not the PID under another name), its held-out return lies between the passive
+car's and the PID's; and where the PID completes a maneuver at
 the limit (low and split friction, hard braking), so does it."""
 
 from __future__ import annotations
@@ -84,3 +85,18 @@ def test_where_the_pid_holds_the_car_so_does_it(policy, maneuver, options):
         pid_passed = all(m["passed"] is not False for m in pid["metrics"])
         passed = all(m["passed"] is not False for m in out["metrics"])
         assert passed or not pid_passed, (seed, out["metrics"])
+
+
+def test_its_held_out_return_lies_between_the_passive_cars_and_the_pids(policy):
+    # The README's figures: 24 held-out v1 episodes (60-100 km/h, mu 0.5-1.0, as trained).
+    from yawlab.evaluation import _Zeros, held_out_return
+
+    kwargs = dict(speed_kmh=(60.0, 100.0), mu=(0.5, 1.0))
+    learned = held_out_return(policy, "yawlab/YawControl-v1", **kwargs)
+    pid = held_out_return(_Zeros("pid"), "yawlab/YawControl-v1", **kwargs)
+    passive = held_out_return(_Zeros(), "yawlab/YawControl-v1", **kwargs)
+    assert learned == pytest.approx(1.55, abs=0.01)
+    assert pid == pytest.approx(2.30, abs=0.01)
+    assert passive == pytest.approx(-11.78, abs=0.01)
+    # It does not beat its base: the README says so, and this holds it to that.
+    assert passive < learned < pid
