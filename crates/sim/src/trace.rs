@@ -45,8 +45,13 @@ pub const CONTROLLER_CHANNELS: [&str; 9] = [
     "solver_time_s",
 ];
 
-/// Per-wheel channels: each name has `{w}` replaced by fl, fr, rl, rr.
-pub const WHEEL_CHANNELS: [&str; 11] = [
+/// Per-wheel channels: each name has `{w}` replaced by fl, fr, rl, rr. `drive_torque` and
+/// `brake_torque` act at the wheel (after the actuators' lags and limits); `drive_delta` and
+/// `brake_delta` are the controller's changes; `drive_command` and `brake_command` are what
+/// the plant was asked for at that step (the driver's request with the controller's change,
+/// the brake's clamped at 0: with the steering channels, the plant's whole input, so a run
+/// can be replayed on the plant alone, as the FMU tests do).
+pub const WHEEL_CHANNELS: [&str; 13] = [
     "fz_{w}_n",
     "fx_{w}_n",
     "fy_{w}_n",
@@ -58,6 +63,8 @@ pub const WHEEL_CHANNELS: [&str; 11] = [
     "mu_{w}",
     "drive_delta_{w}_nm",
     "brake_delta_{w}_nm",
+    "drive_command_{w}_nm",
+    "brake_command_{w}_nm",
 ];
 
 /// Channels of a trace: the vehicle's, the controller's, and each wheel's.
@@ -247,6 +254,8 @@ impl Trace {
                 w.mu[i],
                 command.drive_torque_delta_nm[i],
                 command.brake_torque_delta_nm[i],
+                input.drive_torque_nm[i],
+                input.brake_torque_nm[i],
             ]
         };
         let mut row = [0.0; CHANNELS];

@@ -39,8 +39,8 @@ pub use plant::{
     Vehicle, DEFAULT_STEP_S, GRAVITY_MPS2, LOAD_TRANSFER_LAG_S, LOW_SPEED_DAMPING_RATIO,
 };
 pub use preset::{
-    load_vehicle, load_vehicle_parts, preset_names, preset_toml, shipped_tire_names,
-    shipped_tire_text, vehicle_params_from_toml,
+    load_vehicle, load_vehicle_files, load_vehicle_parts, preset_names, preset_toml,
+    shipped_tire_names, shipped_tire_text, vehicle_params_from_toml, VehicleFiles,
 };
 pub use road::{Friction, FrictionPatch, Road};
 pub use state::{VehicleState, STATE_LEN};

@@ -110,9 +110,15 @@ pub fn load_vehicle(spec: &str) -> Result<Vehicle, VehicleError> {
 /// Everything [`load_vehicle`] does except building the [`Vehicle`]: the validated
 /// parameters and the front and rear tires (as read, not yet mounted on a side).
 pub fn load_vehicle_parts(spec: &str) -> Result<(VehicleParams, Tire, Tire), VehicleError> {
+    let (text, file, folder) = vehicle_text(spec)?;
+    parts_from_text(&text, &file, folder.as_deref())
+}
+
+/// The TOML text `spec` names, the name errors give it, and the folder its tire files are
+/// looked for in first (`None` for a preset).
+fn vehicle_text(spec: &str) -> Result<(String, String, Option<PathBuf>), VehicleError> {
     if let Some(text) = preset_toml(spec) {
-        let file = format!("preset '{spec}'");
-        return parts_from_text(text, &file, None);
+        return Ok((text.to_string(), format!("preset '{spec}'"), None));
     }
     let path = Path::new(spec);
     let looks_like_path = path
@@ -134,7 +140,7 @@ pub fn load_vehicle_parts(spec: &str) -> Result<(VehicleParams, Tire, Tire), Veh
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
-    parts_from_text(&text, spec, Some(&folder))
+    Ok((text, spec.to_string(), Some(folder)))
 }
 
 /// Parse, validate and read the tires. `folder`: where relative tire paths start (`None`
@@ -155,7 +161,51 @@ fn parts_from_text(
     Ok((params, front, rear))
 }
 
-/// Find and read the tire file `name` given for `key` in `file`.
+/// A vehicle's files as [`load_vehicle`] finds them: what it takes to rebuild the same
+/// vehicle elsewhere (an FMU's resources, say).
+#[derive(Clone, Debug, PartialEq)]
+pub struct VehicleFiles {
+    /// The validated parameters.
+    pub params: VehicleParams,
+    /// The front tire property file's bytes, as read (property files may carry Latin-1).
+    pub front_tire: Vec<u8>,
+    /// The rear tire property file's bytes.
+    pub rear_tire: Vec<u8>,
+}
+
+/// The parameters and the tire files' bytes of the vehicle `spec` names (as
+/// [`load_vehicle`] takes it), each tire found where [`load_vehicle`] finds it; the same
+/// errors.
+pub fn load_vehicle_files(spec: &str) -> Result<VehicleFiles, VehicleError> {
+    let (text, file, folder) = vehicle_text(spec)?;
+    let params = vehicle_params_from_toml(&text, &file)?;
+    validate(&params, &file)?;
+    let bytes = |name: &str, key: &str| -> Result<Vec<u8>, VehicleError> {
+        match locate_tire(name, key, &file, folder.as_deref())? {
+            TireSource::File(path) => std::fs::read(&path).map_err(|source| VehicleError::Io {
+                file: path.clone(),
+                source,
+            }),
+            TireSource::Shipped(text) => Ok(text.as_bytes().to_vec()),
+        }
+    };
+    let front_tire = bytes(&params.tires.front, "tires.front")?;
+    let rear_tire = bytes(&params.tires.rear, "tires.rear")?;
+    Ok(VehicleFiles {
+        params,
+        front_tire,
+        rear_tire,
+    })
+}
+
+/// Where a tire property file was found.
+enum TireSource {
+    /// A file beside the vehicle's TOML file.
+    File(PathBuf),
+    /// A shipped file's text.
+    Shipped(&'static str),
+}
+
 fn resolve_tire(
     name: &str,
     key: &str,
@@ -167,17 +217,33 @@ fn resolve_tire(
         key: key.to_string(),
         source,
     };
+    match locate_tire(name, key, file, folder)? {
+        TireSource::File(path) => Tire::from_file(&path).map_err(tire_error),
+        TireSource::Shipped(text) => {
+            let tir = TirFile::parse(text, &format!("{name} (shipped)")).map_err(tire_error)?;
+            Tire::from_tir(&tir).map_err(tire_error)
+        }
+    }
+}
+
+/// Find the tire file `name` (the value of `key` in `file`): beside the TOML file first,
+/// then among the shipped files.
+fn locate_tire(
+    name: &str,
+    key: &str,
+    file: &str,
+    folder: Option<&Path>,
+) -> Result<TireSource, VehicleError> {
     let mut tried = Vec::new();
     if let Some(folder) = folder {
         let candidate = folder.join(name);
         if candidate.is_file() {
-            return Tire::from_file(&candidate).map_err(tire_error);
+            return Ok(TireSource::File(candidate));
         }
         tried.push(candidate.display().to_string());
     }
     if let Some(text) = shipped_tire_text(name) {
-        let tir = TirFile::parse(text, &format!("{name} (shipped)")).map_err(tire_error)?;
-        return Tire::from_tir(&tir).map_err(tire_error);
+        return Ok(TireSource::Shipped(text));
     }
     tried.push(format!(
         "the shipped tire files ({})",
@@ -199,5 +265,24 @@ mod tests {
     fn preset_names_follow_the_presets() {
         let names: Vec<&str> = PRESETS.iter().map(|(n, _)| *n).collect();
         assert_eq!(names, PRESET_NAMES);
+    }
+
+    #[test]
+    fn a_vehicles_files_rebuild_it_from_toml_written_back() {
+        for name in PRESET_NAMES {
+            let files = load_vehicle_files(name).unwrap();
+            let (params, _, _) = load_vehicle_parts(name).unwrap();
+            assert_eq!(files.params, params);
+            let shipped = |n: &str| shipped_tire_text(n).unwrap().as_bytes().to_vec();
+            assert_eq!(files.front_tire, shipped(&params.tires.front));
+            assert_eq!(files.rear_tire, shipped(&params.tires.rear));
+            // The parameters written as TOML read back equal, bit for bit.
+            let text = toml::to_string(&files.params).unwrap();
+            assert_eq!(vehicle_params_from_toml(&text, "written").unwrap(), params);
+        }
+        assert!(matches!(
+            load_vehicle_files("no_such_car"),
+            Err(VehicleError::UnknownPreset { .. })
+        ));
     }
 }
