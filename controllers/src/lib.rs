@@ -6,6 +6,7 @@
 //! | `pid` | yaw-rate PID ESC with a sideslip override ([`pid`]) |
 //! | `lqr` | gain-scheduled LQR on the single-track model ([`lqr`]) |
 //! | `mpc` | torque-vectoring linear time-varying MPC solved by clarabel ([`mpc`]) |
+//! | `fmu:PATH` | a co-simulation FMU (FMI 2.0 or 3.0) run as the controller ([`fmu`]) |
 //!
 //! A controller is built from the vehicle it drives and a TOML table of parameters
 //! ([`build`]): every parameter has a default, a unit and a valid range ([`params`]); a
@@ -22,6 +23,7 @@ pub mod car;
 pub mod config;
 pub mod core;
 pub mod estimator;
+pub mod fmu;
 pub mod lqr;
 pub mod mpc;
 pub mod pid;
@@ -53,8 +55,23 @@ pub fn names() -> Vec<&'static str> {
     CONTROLLERS.iter().map(|(n, _)| *n).collect()
 }
 
+/// Whether `name` names a controller: one of [`CONTROLLERS`] or `fmu:PATH` (the file is
+/// read when the controller is built).
+pub fn is_known(name: &str) -> bool {
+    names().contains(&name) || is_fmu(name)
+}
+
+fn is_fmu(name: &str) -> bool {
+    name.strip_prefix(fmu::PREFIX)
+        .is_some_and(|p| !p.is_empty())
+}
+
 /// The parameters of a controller (the common ones first), or `None` for an unknown name.
+/// An FMU controller takes its own (and `[inputs]`, `[outputs]` tables: [`fmu`]).
 pub fn params(name: &str) -> Option<Vec<ParamSpec>> {
+    if is_fmu(name) {
+        return Some(fmu::PARAMS.to_vec());
+    }
     let own: &[ParamSpec] = match name {
         "none" => return Some(Vec::new()),
         "pid" => &pid::PARAMS,
@@ -74,9 +91,15 @@ pub fn build(
     vehicle: &Vehicle,
     config: &toml::Table,
 ) -> Result<Box<dyn Controller + Send>, ConfigError> {
+    if let Some(path) = name.strip_prefix(fmu::PREFIX).filter(|p| !p.is_empty()) {
+        return Ok(Box::new(fmu::FmuController::load(
+            std::path::Path::new(path),
+            config,
+        )?));
+    }
     let specs = params(name).ok_or_else(|| ConfigError::UnknownController {
         name: name.into(),
-        known: names().join(", "),
+        known: format!("{}, fmu:PATH", names().join(", ")),
     })?;
     // The MPC's fallback PID takes its own keys from a [fallback_pid] table.
     let mut config = config.clone();

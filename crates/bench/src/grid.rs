@@ -136,7 +136,8 @@ impl SpeedCondition {
 pub struct ControllerEntry {
     /// Its name in the report (unique in the grid).
     pub label: String,
-    /// The registry's controller (`none`, `pid`, `lqr`, `mpc`).
+    /// The registry's controller (`none`, `pid`, `lqr`, `mpc`, or `fmu:PATH`, a path
+    /// relative to the grid file).
     pub kind: String,
     /// Its parameter file, if any.
     #[serde(default)]
@@ -144,10 +145,20 @@ pub struct ControllerEntry {
 }
 
 impl ControllerEntry {
-    /// A registry controller with its default parameters, labelled by its name.
+    /// A registry controller with its default parameters, labelled by its name (an FMU
+    /// `fmu:PATH` by `fmu-` and the file's stem).
     pub fn named(kind: &str) -> Self {
+        let label = match kind.strip_prefix(yawlab_controllers::fmu::PREFIX) {
+            Some(path) => format!(
+                "fmu-{}",
+                Path::new(path)
+                    .file_stem()
+                    .map_or_else(|| "controller".into(), |s| s.to_string_lossy())
+            ),
+            None => kind.to_string(),
+        };
         Self {
-            label: kind.to_string(),
+            label,
             kind: kind.to_string(),
             config: None,
         }
@@ -356,6 +367,13 @@ impl Grid {
                 .collect();
             for mut entry in file.controller.unwrap_or_default() {
                 entry.config = entry.config.map(|c| dir.join(c));
+                if let Some(fmu) = entry.kind.strip_prefix(yawlab_controllers::fmu::PREFIX) {
+                    entry.kind = format!(
+                        "{}{}",
+                        yawlab_controllers::fmu::PREFIX,
+                        dir.join(fmu).display()
+                    );
+                }
                 list.push(entry);
             }
             grid.controllers = list;
@@ -429,13 +447,11 @@ impl Grid {
                     c.label
                 )));
             }
-            if !yawlab_controllers::names().contains(&c.kind.as_str())
-                && !extra.contains(&c.kind.as_str())
-            {
+            if !yawlab_controllers::is_known(&c.kind) && !extra.contains(&c.kind.as_str()) {
                 return Err(GridError::Unknown {
                     what: "controller",
                     name: c.kind.clone(),
-                    known: yawlab_controllers::names().join(", "),
+                    known: format!("{}, fmu:PATH", yawlab_controllers::names().join(", ")),
                 });
             }
             if self

@@ -73,7 +73,8 @@ pub struct Cli {
     #[arg(short, long)]
     pub list: bool,
 
-    /// Stability controller: none (the passive car), pid, lqr, mpc (see --list).
+    /// Stability controller: none (the passive car), pid, lqr, mpc, or fmu:PATH (a
+    /// co-simulation FMU, FMI 2.0 or 3.0, fed by name; see the README) (see --list).
     #[arg(short, long, value_name = "NAME", default_value = DEFAULT_CONTROLLER)]
     pub controller: String,
 
