@@ -118,31 +118,68 @@ pub fn build(
     } else {
         None
     };
+    if name != "mpc" {
+        let copyable: Box<dyn Controller + Send> = build_copyable(name, vehicle, &config)?;
+        return Ok(copyable);
+    }
     let p = Params::read(name, &specs, &config)?;
+    let core = core::Core::new(car::Car::of(vehicle), &p);
+    let fallback = match (p.word("fallback"), fallback_table) {
+        ("pid", Some(own)) => Some(fallback_pid(&config, own, core.clone())?),
+        _ => None,
+    };
+    Ok(Box::new(mpc::Mpc::new(core, &p, fallback).map_err(
+        |why| ConfigError::Vehicle {
+            controller: name.into(),
+            why,
+        },
+    )?))
+}
+
+/// A controller whose whole state can be copied: what a controller FMU needs to answer its
+/// outputs at a communication point without taking the step (a copy is updated, and kept
+/// when the step is taken).
+pub trait CopyableController: Controller + Send {
+    /// A copy, state and all.
+    fn boxed_copy(&self) -> Box<dyn CopyableController>;
+}
+
+impl<T: Controller + Send + Clone + 'static> CopyableController for T {
+    fn boxed_copy(&self) -> Box<dyn CopyableController> {
+        Box::new(self.clone())
+    }
+}
+
+/// [`build`] for the controllers whose state can be copied (`none`, `pid`, `lqr`); the MPC
+/// (its solver's workspace is not copied) and FMU controllers are refused saying so.
+pub fn build_copyable(
+    name: &str,
+    vehicle: &Vehicle,
+    config: &toml::Table,
+) -> Result<Box<dyn CopyableController>, ConfigError> {
+    if name == "mpc" || is_fmu(name) {
+        return Err(ConfigError::Vehicle {
+            controller: name.into(),
+            why: "its state cannot be copied (the MPC's solver workspace, an FMU's instance):                   only none, pid and lqr can be exported as FMUs"
+                .into(),
+        });
+    }
+    let specs = params(name).ok_or_else(|| ConfigError::UnknownController {
+        name: name.into(),
+        known: format!("{}, fmu:PATH", names().join(", ")),
+    })?;
+    let p = Params::read(name, &specs, config)?;
     if name == "none" {
         return Ok(Box::new(Passive));
     }
-    let car = car::Car::of(vehicle);
-    let core = core::Core::new(car, &p);
+    let core = core::Core::new(car::Car::of(vehicle), &p);
     Ok(match name {
         "pid" => Box::new(pid::Pid::new(core, &p)),
         "lqr" => Box::new(lqr::Lqr::new(core, &p).map_err(|why| ConfigError::Vehicle {
             controller: name.into(),
             why,
         })?),
-        "mpc" => {
-            let fallback = match (p.word("fallback"), fallback_table) {
-                ("pid", Some(own)) => Some(fallback_pid(&config, own, core.clone())?),
-                _ => None,
-            };
-            Box::new(
-                mpc::Mpc::new(core, &p, fallback).map_err(|why| ConfigError::Vehicle {
-                    controller: name.into(),
-                    why,
-                })?,
-            )
-        }
-        _ => unreachable!("params() knows only the names above"),
+        _ => unreachable!("params() knows only none, pid, lqr and mpc"),
     })
 }
 

@@ -3,8 +3,7 @@
 
 use std::fmt::Write;
 
-use crate::plant::PLANT_STEP_S;
-use crate::variables::{variables, Causality, Variable, UNITS};
+use crate::variables::{Causality, Variable, UNITS};
 
 /// The FMI version of an FMU.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -55,6 +54,14 @@ pub struct DescriptionInfo {
     pub token: String,
     /// Stop time of the default experiment, s.
     pub stop_time_s: f64,
+    /// Step size of the default experiment, s.
+    pub step_s: f64,
+    /// The model's own fixed step, s (FMI 3.0 `fixedInternalStepSize`), if it has one.
+    pub fixed_internal_step_s: Option<f64>,
+    /// Whether the FMU state can be saved, restored and serialized.
+    pub can_get_state: bool,
+    /// The variables, in value-reference order.
+    pub variables: &'static [Variable],
 }
 
 /// The `modelDescription.xml` text.
@@ -79,24 +86,28 @@ pub fn model_description(version: FmiVersion, info: &DescriptionInfo) -> String 
             ""
         }
     );
+    let state = info.can_get_state;
+    let fixed = info
+        .fixed_internal_step_s
+        .map_or_else(String::new, |h| format!(" fixedInternalStepSize=\"{h}\""));
     match version {
         FmiVersion::V2 => {
             let _ = writeln!(
                 x,
                 "  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" \
                  canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" \
-                 maxOutputDerivativeOrder=\"0\" canGetAndSetFMUstate=\"true\" \
-                 canSerializeFMUstate=\"true\" canNotUseMemoryManagementFunctions=\"true\"/>"
+                 maxOutputDerivativeOrder=\"0\" canGetAndSetFMUstate=\"{state}\" \
+                 canSerializeFMUstate=\"{state}\" canNotUseMemoryManagementFunctions=\"true\"/>"
             );
         }
         FmiVersion::V3 => {
             let _ = writeln!(
                 x,
                 "  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" \
-                 canHandleVariableCommunicationStepSize=\"true\" \
-                 fixedInternalStepSize=\"{PLANT_STEP_S}\" maxOutputDerivativeOrder=\"0\" \
-                 canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" \
-                 hasEventMode=\"false\" providesIntermediateUpdate=\"false\"/>"
+                 canHandleVariableCommunicationStepSize=\"true\"{fixed} \
+                 maxOutputDerivativeOrder=\"0\" canGetAndSetFMUState=\"{state}\" \
+                 canSerializeFMUState=\"{state}\" hasEventMode=\"false\" \
+                 providesIntermediateUpdate=\"false\"/>"
             );
         }
     }
@@ -123,18 +134,19 @@ pub fn model_description(version: FmiVersion, info: &DescriptionInfo) -> String 
     }
     let _ = writeln!(
         x,
-        "  </LogCategories>\n  <DefaultExperiment startTime=\"0\" stopTime=\"{}\" stepSize=\"{PLANT_STEP_S}\"/>",
-        info.stop_time_s
+        "  </LogCategories>\n  <DefaultExperiment startTime=\"0\" stopTime=\"{}\" stepSize=\"{}\"/>",
+        info.stop_time_s, info.step_s
     );
     x.push_str("  <ModelVariables>\n");
-    for v in variables() {
+    for v in info.variables {
         match version {
             FmiVersion::V2 => scalar_variable_v2(&mut x, v),
             FmiVersion::V3 => float64_v3(&mut x, v),
         }
     }
     x.push_str("  </ModelVariables>\n  <ModelStructure>\n");
-    let outputs: Vec<(usize, &Variable)> = variables()
+    let outputs: Vec<(usize, &Variable)> = info
+        .variables
         .iter()
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output)

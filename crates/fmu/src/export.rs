@@ -1,5 +1,6 @@
-//! Writing a plant FMU: the model description, the binary, and the vehicle in `resources/`
-//! (its parameters as TOML and its tire property files, so the FMU stands alone).
+//! Writing an FMU of the plant or of a stability controller: the model description, the
+//! binary, and the vehicle in `resources/` (its parameters as TOML and its tire property
+//! files, so the FMU stands alone; a controller FMU's controller is built for that vehicle).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -8,7 +9,7 @@ use anyhow::{bail, Context};
 use zip::write::SimpleFileOptions;
 
 use crate::description::{model_description, DescriptionInfo, FmiVersion, MODEL_IDENTIFIER};
-use crate::instance::{Config, CONFIG_FILE};
+use crate::instance::{Config, ControllerConfig, CONFIG_FILE};
 
 /// What to export.
 #[derive(Clone, Debug)]
@@ -21,6 +22,9 @@ pub struct ExportOptions {
     pub library: PathBuf,
     /// Stop time of the description's default experiment, s.
     pub stop_time_s: f64,
+    /// A controller FMU of this registry controller (`none`, `pid`, `lqr`) instead of the
+    /// plant, with its parameters (a `--controller-config` table).
+    pub controller: Option<(String, toml::Table)>,
 }
 
 /// What an export wrote.
@@ -93,15 +97,33 @@ pub fn export(options: &ExportOptions, out: &Path) -> anyhow::Result<Exported> {
         hash.feed(bytes);
     }
     hash.feed(format!("{:?}", options.version).as_bytes());
+    let controller = match &options.controller {
+        None => None,
+        Some((name, parameters)) => {
+            let vehicle = yawlab_vehicle::load_vehicle(&options.vehicle)
+                .with_context(|| format!("the vehicle '{}'", options.vehicle))?;
+            let built = yawlab_controllers::build_copyable(name, &vehicle, parameters)
+                .with_context(|| format!("the controller '{name}'"))?;
+            hash.feed(name.as_bytes());
+            hash.feed(toml::to_string(parameters)?.as_bytes());
+            Some((
+                ControllerConfig {
+                    name: name.clone(),
+                    parameters: parameters.clone(),
+                },
+                built.rate_hz(),
+            ))
+        }
+    };
     hash.feed(env!("CARGO_PKG_VERSION").as_bytes());
     let token = hash.guid();
     let config = toml::to_string(&Config {
         token: token.clone(),
         vehicle: "vehicle.toml".into(),
+        controller: controller.as_ref().map(|(c, _)| c.clone()),
     })?;
-    let description = model_description(
-        options.version,
-        &DescriptionInfo {
+    let info = match &controller {
+        None => DescriptionInfo {
             model_name: format!("yawlab plant: {}", params.name),
             description: format!(
                 "yawlab's four-wheel vehicle on Magic Formula tires ({}), ISO 8855 axes, SI \
@@ -110,8 +132,28 @@ pub fn export(options: &ExportOptions, out: &Path) -> anyhow::Result<Exported> {
             ),
             token: token.clone(),
             stop_time_s: options.stop_time_s,
+            step_s: crate::plant::PLANT_STEP_S,
+            fixed_internal_step_s: Some(crate::plant::PLANT_STEP_S),
+            can_get_state: true,
+            variables: crate::variables::variables(),
         },
-    );
+        Some((c, rate_hz)) => DescriptionInfo {
+            model_name: format!("yawlab controller: {} for {}", c.name, params.name),
+            description: format!(
+                "yawlab's '{}' stability controller for {}, discrete time at {rate_hz} Hz \
+                 (the default experiment's step) with direct feed-through: inputs named as \
+                 the harness's sensor and driver signals, outputs as its per-wheel commands",
+                c.name, params.name
+            ),
+            token: token.clone(),
+            stop_time_s: options.stop_time_s,
+            step_s: 1.0 / rate_hz,
+            fixed_internal_step_s: None,
+            can_get_state: false,
+            variables: crate::controller_model::variables(),
+        },
+    };
+    let description = model_description(options.version, &info);
     let mut entries: Vec<(String, Vec<u8>)> = vec![
         ("modelDescription.xml".into(), description.into_bytes()),
         (

@@ -105,7 +105,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     _stop_time: f64,
 ) -> i32 {
     guard(c, "fmi2SetupExperiment", |i| {
-        i.plant.set_start_time(start_time)?;
+        i.model.set_start_time(start_time)?;
         Ok(Status::Ok)
     }) as i32
 }
@@ -113,7 +113,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> i32 {
     guard(c, "fmi2EnterInitializationMode", |i| {
-        i.plant.enter_initialization()?;
+        i.model.enter_initialization()?;
         Ok(Status::Ok)
     }) as i32
 }
@@ -121,7 +121,7 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: *mut c_void) -> i32 {
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> i32 {
     guard(c, "fmi2ExitInitializationMode", |i| {
-        i.plant.exit_initialization()?;
+        i.model.exit_initialization()?;
         Ok(Status::Ok)
     }) as i32
 }
@@ -129,7 +129,7 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: *mut c_void) -> i32 {
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Terminate(c: *mut c_void) -> i32 {
     guard(c, "fmi2Terminate", |i| {
-        i.plant.terminate()?;
+        i.model.terminate()?;
         Ok(Status::Ok)
     }) as i32
 }
@@ -137,7 +137,7 @@ pub unsafe extern "C" fn fmi2Terminate(c: *mut c_void) -> i32 {
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Reset(c: *mut c_void) -> i32 {
     guard(c, "fmi2Reset", |i| {
-        i.plant.reset();
+        i.model.reset();
         Ok(Status::Ok)
     }) as i32
 }
@@ -150,7 +150,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     value: *mut f64,
 ) -> i32 {
     guard(c, "fmi2GetReal", |i| {
-        get_reals(&mut i.plant, vr, value, nvr)
+        get_reals(&mut *i.model, vr, value, nvr)
     }) as i32
 }
 
@@ -162,7 +162,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     value: *const f64,
 ) -> i32 {
     guard(c, "fmi2SetReal", |i| {
-        set_reals(&mut i.plant, vr, value, nvr)
+        set_reals(&mut *i.model, vr, value, nvr)
     }) as i32
 }
 
@@ -228,13 +228,13 @@ pub unsafe extern "C" fn fmi2SetString(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: *mut c_void, state: *mut *mut c_void) -> i32 {
-    guard(c, "fmi2GetFMUstate", |i| fmu_state::get(&i.plant, state)) as i32
+    guard(c, "fmi2GetFMUstate", |i| fmu_state::get(&*i.model, state)) as i32
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: *mut c_void, state: *mut c_void) -> i32 {
     guard(c, "fmi2SetFMUstate", |i| {
-        fmu_state::set(&mut i.plant, state)
+        fmu_state::set(&mut *i.model, state)
     }) as i32
 }
 
@@ -331,7 +331,7 @@ pub unsafe extern "C" fn fmi2DoStep(
     _no_set_fmu_state_prior: i32,
 ) -> i32 {
     guard(c, "fmi2DoStep", |i| {
-        i.plant
+        i.model
             .do_step(current_communication_point, communication_step_size)?;
         Ok(Status::Ok)
     }) as i32
@@ -355,7 +355,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: *mut c_void, kind: i32, value: *mu
         if kind != FMI2_LAST_SUCCESSFUL_TIME {
             return Ok(Status::Discard);
         }
-        *value.as_mut().ok_or("a null value pointer")? = i.plant.state().time_s;
+        *value.as_mut().ok_or("a null value pointer")? = i.model.time_s();
         Ok(Status::Ok)
     }) as i32
 }

@@ -131,8 +131,8 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
     _stop_time: f64,
 ) -> i32 {
     guard(instance, "fmi3EnterInitializationMode", |i| {
-        i.plant.set_start_time(start_time)?;
-        i.plant.enter_initialization()?;
+        i.model.set_start_time(start_time)?;
+        i.model.enter_initialization()?;
         Ok(Status::Ok)
     }) as i32
 }
@@ -140,7 +140,7 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
 #[no_mangle]
 pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: *mut c_void) -> i32 {
     guard(instance, "fmi3ExitInitializationMode", |i| {
-        i.plant.exit_initialization()?;
+        i.model.exit_initialization()?;
         Ok(Status::Ok)
     }) as i32
 }
@@ -148,7 +148,7 @@ pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: *mut c_void) -> i3
 #[no_mangle]
 pub unsafe extern "C" fn fmi3Terminate(instance: *mut c_void) -> i32 {
     guard(instance, "fmi3Terminate", |i| {
-        i.plant.terminate()?;
+        i.model.terminate()?;
         Ok(Status::Ok)
     }) as i32
 }
@@ -156,7 +156,7 @@ pub unsafe extern "C" fn fmi3Terminate(instance: *mut c_void) -> i32 {
 #[no_mangle]
 pub unsafe extern "C" fn fmi3Reset(instance: *mut c_void) -> i32 {
     guard(instance, "fmi3Reset", |i| {
-        i.plant.reset();
+        i.model.reset();
         Ok(Status::Ok)
     }) as i32
 }
@@ -175,7 +175,7 @@ pub unsafe extern "C" fn fmi3GetFloat64(
                 "{n_values} values for {nvr} value references (every variable is a scalar)"
             ));
         }
-        get_reals(&mut i.plant, vr, values, nvr)
+        get_reals(&mut *i.model, vr, values, nvr)
     }) as i32
 }
 
@@ -193,7 +193,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
                 "{n_values} values for {nvr} value references (every variable is a scalar)"
             ));
         }
-        set_reals(&mut i.plant, vr, values, nvr)
+        set_reals(&mut *i.model, vr, values, nvr)
     }) as i32
 }
 
@@ -364,12 +364,12 @@ unsupported! {
 pub unsafe extern "C" fn fmi3EnterStepMode(instance: *mut c_void) -> i32 {
     guard(instance, "fmi3EnterStepMode", |i| {
         // Without event mode the FMU is in step mode once initialized.
-        if i.plant.phase() == crate::plant::Phase::Step {
+        if i.model.phase() == crate::plant::Phase::Step {
             Ok(Status::Ok)
         } else {
             Err(format!(
                 "cannot enter step mode in {:?} mode",
-                i.plant.phase()
+                i.model.phase()
             ))
         }
     }) as i32
@@ -393,10 +393,10 @@ pub unsafe extern "C" fn fmi3DoStep(
             }
         }
         let result = i
-            .plant
+            .model
             .do_step(current_communication_point, communication_step_size);
         if let Some(t) = last_successful_time.as_mut() {
-            *t = i.plant.state().time_s;
+            *t = i.model.time_s();
         }
         result?;
         Ok(Status::Ok)
@@ -406,14 +406,14 @@ pub unsafe extern "C" fn fmi3DoStep(
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetFMUState(instance: *mut c_void, state: *mut *mut c_void) -> i32 {
     guard(instance, "fmi3GetFMUState", |i| {
-        fmu_state::get(&i.plant, state)
+        fmu_state::get(&*i.model, state)
     }) as i32
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetFMUState(instance: *mut c_void, state: *mut c_void) -> i32 {
     guard(instance, "fmi3SetFMUState", |i| {
-        fmu_state::set(&mut i.plant, state)
+        fmu_state::set(&mut *i.model, state)
     }) as i32
 }
 

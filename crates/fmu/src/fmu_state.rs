@@ -4,26 +4,27 @@
 use std::ffi::c_void;
 
 use crate::instance::{slice, slice_mut, Status};
-use crate::plant::{Plant, Snapshot};
+use crate::model::Model;
+use crate::plant::Snapshot;
 
-/// Save the plant's state into `*state`: a new snapshot when it is null, else the one it
+/// Save the model's state into `*state`: a new snapshot when it is null, else the one it
 /// points to overwritten (FMI 2.0 section 2.1.8, FMI 3.0 section 3.2.4).
 ///
 /// # Safety
 /// `state` is null or valid for the call; a non-null `*state` came from this module.
-pub unsafe fn get(plant: &Plant, state: *mut *mut c_void) -> Result<Status, String> {
-    store(state, plant.snapshot())
+pub unsafe fn get(model: &dyn Model, state: *mut *mut c_void) -> Result<Status, String> {
+    store(state, model.snapshot()?)
 }
 
-/// Restore the plant from a state this module made.
+/// Restore the model from a state this module made.
 ///
 /// # Safety
 /// `state` is null or came from this module and was not freed.
-pub unsafe fn set(plant: &mut Plant, state: *mut c_void) -> Result<Status, String> {
+pub unsafe fn set(model: &mut dyn Model, state: *mut c_void) -> Result<Status, String> {
     let snapshot = (state as *const Snapshot)
         .as_ref()
         .ok_or("a null FMU state")?;
-    plant.restore(snapshot);
+    model.restore(snapshot)?;
     Ok(Status::Ok)
 }
 

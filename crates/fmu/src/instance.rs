@@ -9,6 +9,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::controller_model::ControllerModel;
+use crate::model::Model;
 use crate::plant::Plant;
 
 /// FMI status codes (the same numbers in FMI 2.0 and 3.0).
@@ -93,6 +95,20 @@ pub struct Config {
     pub token: String,
     /// The vehicle parameter file, relative to `resources/`.
     pub vehicle: String,
+    /// The stability controller this FMU holds, if it is a controller FMU (else the plant).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controller: Option<ControllerConfig>,
+}
+
+/// A controller FMU's controller.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerConfig {
+    /// Its name in the registry (`none`, `pid`, `lqr`).
+    pub name: String,
+    /// Its parameters (a TOML table, as `--controller-config` takes).
+    #[serde(default)]
+    pub parameters: toml::Table,
 }
 
 /// One instance of the FMU.
@@ -105,8 +121,8 @@ pub struct Instance {
     pub debug: bool,
     /// The categories debug logging is limited to (empty: all).
     pub categories: Vec<String>,
-    /// The model.
-    pub plant: Plant,
+    /// The model: the plant or a controller.
+    pub model: Box<dyn Model>,
     /// Set after a panic: every later call returns fatal.
     pub fatal: bool,
 }
@@ -135,12 +151,19 @@ impl Instance {
         let vehicle_path = resources.join(&config.vehicle);
         let vehicle = yawlab_vehicle::load_vehicle(&vehicle_path.to_string_lossy())
             .map_err(|e| format!("the FMU's vehicle does not load: {e}"))?;
+        let model: Box<dyn Model> = match &config.controller {
+            None => Box::new(Plant::new(vehicle)),
+            Some(c) => Box::new(ControllerModel::new(
+                yawlab_controllers::build_copyable(&c.name, &vehicle, &c.parameters)
+                    .map_err(|e| format!("the FMU's controller does not build: {e}"))?,
+            )),
+        };
         Ok(Self {
             name,
             logger,
             debug,
             categories: Vec::new(),
-            plant: Plant::new(vehicle),
+            model,
             fatal: false,
         })
     }
@@ -336,13 +359,13 @@ pub unsafe fn instantiate(
 /// # Safety
 /// Both arrays hold `n` elements (or `n` is 0).
 pub unsafe fn get_reals(
-    plant: &mut Plant,
+    model: &mut dyn Model,
     vr: *const u32,
     values: *mut f64,
     n: usize,
 ) -> Result<Status, String> {
     for (v, out) in slice(vr, n)?.iter().zip(slice_mut(values, n)?) {
-        *out = plant.get(*v)?;
+        *out = model.get(*v)?;
     }
     Ok(Status::Ok)
 }
@@ -353,13 +376,13 @@ pub unsafe fn get_reals(
 /// # Safety
 /// Both arrays hold `n` elements (or `n` is 0).
 pub unsafe fn set_reals(
-    plant: &mut Plant,
+    model: &mut dyn Model,
     vr: *const u32,
     values: *const f64,
     n: usize,
 ) -> Result<Status, String> {
     for (v, x) in slice(vr, n)?.iter().zip(slice(values, n)?) {
-        plant.set(*v, *x)?;
+        model.set(*v, *x)?;
     }
     Ok(Status::Ok)
 }

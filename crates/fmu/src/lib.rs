@@ -14,12 +14,14 @@
 //! - [`export`]: the `.fmu` archive (the `fmu export` command).
 #![warn(missing_docs)]
 
+pub mod controller_model;
 pub mod description;
 pub mod export;
 pub mod fmi2;
 pub mod fmi3;
 mod fmu_state;
 pub mod instance;
+pub mod model;
 pub mod plant;
 pub mod variables;
 

@@ -167,7 +167,7 @@ impl Plant {
                     self.outputs = None;
                 }
             }
-            Kind::Time | Kind::Output(_) | Kind::Wheel(..) => {
+            Kind::Time | Kind::Output(_) | Kind::Wheel(..) | Kind::Signal(_) | Kind::Command(_) => {
                 return Err(format!(
                     "{} (value reference {vr}) is an {}: it cannot be set",
                     v.name,
@@ -191,6 +191,9 @@ impl Plant {
             Kind::Input(i) => self.inputs[i],
             Kind::Output(get) => get(self.outputs()),
             Kind::Wheel(get, i) => get(&self.outputs().wheels)[i],
+            Kind::Signal(_) | Kind::Command(_) => {
+                return Err(format!("{} is not a plant variable", v.name))
+            }
         })
     }
 
@@ -277,14 +280,7 @@ impl Plant {
     }
 
     fn expect(&self, phases: &[Phase], what: &str) -> Result<(), String> {
-        if phases.contains(&self.phase) {
-            Ok(())
-        } else {
-            Err(format!(
-                "cannot {what} in {:?} mode (allowed in {:?})",
-                self.phase, phases
-            ))
-        }
+        crate::model::expect_phase(self.phase, phases, what)
     }
 
     /// The road and the initial state from the parameters, at `start_time_s`.

@@ -73,6 +73,10 @@ pub enum Kind {
     Output(fn(&VehicleOutputs) -> f64),
     /// A per-wheel output: the array and the wheel.
     Wheel(fn(&WheelOutputs) -> &[f64; 4], usize),
+    /// A controller FMU's input: signal `i` of `yawlab_controllers::fmu::signals::signals`.
+    Signal(usize),
+    /// A controller FMU's output: output `i` of `yawlab_controllers::fmu::signals::outputs`.
+    Command(usize),
 }
 
 /// One scalar variable (Real in FMI 2.0, Float64 in FMI 3.0).

@@ -1,6 +1,8 @@
-//! `fmu`: write yawlab's plant as a Functional Mock-up Unit.
+//! `fmu`: write yawlab's plant, or one of its stability controllers, as a Functional
+//! Mock-up Unit.
 //!
-//! `fmu export --vehicle sedan --out sedan.fmu [--fmi 2|3]`
+//! `fmu export --vehicle sedan --out sedan.fmu [--fmi 2|3] [--controller pid
+//! [--controller-config pid.toml]]`
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -12,7 +14,7 @@ use yawlab_fmu::{export, ExportOptions, FmiVersion};
 #[derive(Parser)]
 #[command(
     name = "fmu",
-    about = "yawlab's plant as a co-simulation FMU (FMI 2.0 or 3.0)"
+    about = "yawlab's plant, or a stability controller, as a co-simulation FMU (FMI 2.0 or 3.0)"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -21,7 +23,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Write the plant (a vehicle on its tires and the road) as a co-simulation FMU.
+    /// Write the plant (a vehicle on its tires and the road), or with --controller a
+    /// stability controller for that vehicle, as a co-simulation FMU.
     Export {
         /// Vehicle preset (seed_car, sedan, ev_awd) or vehicle TOML file.
         #[arg(long, default_value = "sedan")]
@@ -38,6 +41,12 @@ enum Command {
         /// Stop time of the default experiment, s.
         #[arg(long, default_value_t = 10.0)]
         stop_time: f64,
+        /// Export this stability controller (none, pid, lqr) instead of the plant.
+        #[arg(long)]
+        controller: Option<String>,
+        /// The controller's parameters, a TOML table (as `maneuver --controller-config`).
+        #[arg(long, requires = "controller")]
+        controller_config: Option<PathBuf>,
     },
 }
 
@@ -58,7 +67,22 @@ fn main() -> ExitCode {
         fmi,
         library,
         stop_time,
+        controller,
+        controller_config,
     } = Cli::parse().command;
+    let parameters = match &controller_config {
+        None => toml::Table::new(),
+        Some(path) => match std::fs::read_to_string(path)
+            .map_err(|e| e.to_string())
+            .and_then(|t| t.parse::<toml::Table>().map_err(|e| e.to_string()))
+        {
+            Ok(t) => t,
+            Err(e) => {
+                eprintln!("error: {}: {e}", path.display());
+                return ExitCode::FAILURE;
+            }
+        },
+    };
     let Some(library) = library.or_else(library_beside_executable) else {
         eprintln!(
             "error: libyawlab_fmu.so is not beside this command: build it with `cargo build \
@@ -75,6 +99,7 @@ fn main() -> ExitCode {
         version,
         library,
         stop_time_s: stop_time,
+        controller: controller.map(|c| (c, parameters)),
     };
     match export(&options, &out) {
         Ok(e) => {

@@ -1,0 +1,149 @@
+//! The yaw-rate PID exported as a controller FMU and run back through `--controller
+//! fmu:PATH`: the same closed loop as `--controller pid`, trace for trace to 1e-12, for
+//! FMI 2.0 and 3.0, on the dry road and at the limit (low friction, split friction); FMPy
+//! validates the FMU; the MPC, whose state cannot be copied, is refused by name.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use yawlab_maneuvers::ManeuverOptions;
+use yawlab_sim::{RunResult, RunSettings};
+
+fn out_dir() -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("yawlab-controller-fmu");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn export(controller: &str, fmi: &str, test: &str) -> Result<PathBuf, String> {
+    // One file per test: the tests run at once.
+    let out = out_dir().join(format!("{test}_{controller}_sedan_fmi{fmi}.fmu"));
+    let o = Command::new(env!("CARGO_BIN_EXE_fmu"))
+        .args([
+            "export",
+            "--vehicle",
+            "sedan",
+            "--fmi",
+            fmi,
+            "--controller",
+            controller,
+        ])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    if o.status.success() {
+        Ok(out)
+    } else {
+        Err(String::from_utf8_lossy(&o.stderr).into_owned())
+    }
+}
+
+fn run(controller: &str, maneuver: &str, options: &ManeuverOptions) -> RunResult {
+    let vehicle = yawlab_vehicle::load_vehicle("sedan").unwrap();
+    let options = ManeuverOptions {
+        body_width_m: Some(vehicle.params().geometry.body_width_m),
+        ..options.clone()
+    };
+    let m = yawlab_maneuvers::build(maneuver, &options).unwrap();
+    let mut c = yawlab_controllers::build(controller, &vehicle, &toml::Table::new())
+        .unwrap_or_else(|e| panic!("{controller}: {e}"));
+    yawlab_sim::run(&vehicle, m.as_ref(), c.as_mut(), &RunSettings::default())
+}
+
+/// The largest difference over every trace channel but the solver's wall-clock time.
+fn max_difference(a: &RunResult, b: &RunResult) -> (f64, String) {
+    assert_eq!(a.trace.names(), b.trace.names());
+    let mut worst = (0.0, String::new());
+    for name in a.trace.names() {
+        if name == "solver_time_s" {
+            continue;
+        }
+        for (x, y) in a.trace.channel(name).iter().zip(b.trace.channel(name)) {
+            let d = (x - y).abs();
+            if d > worst.0 {
+                worst = (d, name.to_string());
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn the_pid_as_an_fmu_gives_the_pids_trace() {
+    let cases = [
+        ("lane_change", ManeuverOptions::default()),
+        (
+            "lane_change",
+            ManeuverOptions {
+                mu: Some(0.5),
+                ..ManeuverOptions::default()
+            },
+        ),
+        ("split_mu_braking", ManeuverOptions::default()),
+    ];
+    for fmi in ["2", "3"] {
+        let fmu = export("pid", fmi, "trace").unwrap();
+        let name = format!("fmu:{}", fmu.display());
+        for (maneuver, options) in &cases {
+            let own = run("pid", maneuver, options);
+            let passive = run("none", maneuver, options);
+            let through_fmu = run(&name, maneuver, options);
+            assert_eq!(
+                own.trace.len(),
+                through_fmu.trace.len(),
+                "FMI {fmi} {maneuver}"
+            );
+            let (d, channel) = max_difference(&own, &through_fmu);
+            eprintln!(
+                "FMI {fmi} {maneuver} mu {:?}: largest difference {d} ({channel})",
+                options.mu
+            );
+            assert!(
+                d <= 1e-12,
+                "FMI {fmi} {maneuver} mu {:?}: {channel} differs by {d}",
+                options.mu
+            );
+            assert_eq!(own.ending, through_fmu.ending);
+            // The PID acts here (the comparison is not of two idle controllers): its
+            // trace is not the passive car's.
+            let acting = own
+                .trace
+                .channel("yaw_rate_radps")
+                .iter()
+                .zip(passive.trace.channel("yaw_rate_radps"))
+                .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(acting > 1e-3, "{maneuver}: the PID does nothing ({acting})");
+            let failed = through_fmu
+                .controller_statistics
+                .iter()
+                .find(|m| m.name.starts_with("FMU failed"))
+                .unwrap();
+            assert_eq!(failed.value, -1.0, "the FMU did not fail");
+        }
+    }
+}
+
+#[test]
+fn fmpy_validates_the_controller_fmu_and_the_mpc_is_refused() {
+    let python = std::env::var("YAWLAB_PYTHON").unwrap_or_else(|_| "python3".into());
+    for fmi in ["2", "3"] {
+        let fmu = export("pid", fmi, "validate").unwrap();
+        let o = Command::new(&python)
+            .args([
+                "-c",
+                "import sys, json; from fmpy.validation import validate_fmu; \
+                 print(json.dumps(validate_fmu(sys.argv[1])))",
+            ])
+            .arg(&fmu)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let problems = String::from_utf8_lossy(&o.stdout);
+        assert_eq!(problems.trim(), "[]", "FMI {fmi}: {problems}");
+    }
+    let e = export("mpc", "2", "validate").unwrap_err();
+    assert!(e.contains("mpc") && e.contains("cannot be copied"), "{e}");
+    let e = export("no_such", "2", "validate").unwrap_err();
+    assert!(e.contains("unknown controller 'no_such'"), "{e}");
+}
