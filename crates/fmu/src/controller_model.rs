@@ -16,7 +16,7 @@ use yawlab_sim::{ActuatorCommand, ControllerTelemetry};
 
 use crate::model::{expect_phase, Model};
 use crate::plant::{Phase, Snapshot};
-use crate::variables::{Causality, Kind, Variable, TIME_VR};
+use crate::variables::{Causality, Kind, Variable};
 
 /// Value reference of the first input.
 pub const INPUT_VR: u32 = 100;
@@ -43,17 +43,7 @@ fn unit(name: &str) -> &'static str {
 pub fn variables() -> &'static [Variable] {
     static TABLE: OnceLock<Vec<Variable>> = OnceLock::new();
     TABLE.get_or_init(|| {
-        let mut v = vec![Variable {
-            name: "time".into(),
-            vr: TIME_VR,
-            causality: Causality::Independent,
-            unit: "s",
-            description: "Simulated time".into(),
-            start: None,
-            min: None,
-            max: None,
-            kind: Kind::Time,
-        }];
+        let mut v = vec![Variable::time()];
         for (i, (name, _)) in signals().into_iter().enumerate() {
             if name == "time_s" {
                 continue;

@@ -29,8 +29,8 @@ pub enum Status {
     Fatal = 4,
 }
 
-/// FMI 2.0's logger: variadic, with a printf format (this FMU passes `"%s"` and the
-/// message, so a `%` in a message is never read as a conversion).
+/// FMI 2.0's logger: variadic, with a printf format (this FMU passes the message as the
+/// format with `%` doubled and no arguments, so a `%` is never read as a conversion).
 pub type Fmi2Logger = unsafe extern "C" fn(
     env: *mut c_void,
     instance_name: *const c_char,
@@ -62,17 +62,19 @@ impl Logger {
     pub fn log(&self, name: &CStr, status: Status, category: &str, message: &str) {
         let category = CString::new(category).unwrap_or_default();
         let message = CString::new(message.replace('\0', " ")).unwrap_or_default();
+        let format = CString::new(message.to_string_lossy().replace('%', "%%")).unwrap_or_default();
         // SAFETY: the importer gave these callbacks for this use; the strings live for the
         // call.
         unsafe {
             match *self {
+                // The message is the format, `%` written `%%`, with no arguments: an
+                // importer that prints the format unexpanded shows it whole.
                 Logger::Fmi2(Some(f), env) => f(
                     env,
                     name.as_ptr(),
                     status as i32,
                     category.as_ptr(),
-                    c"%s".as_ptr(),
-                    message.as_ptr(),
+                    format.as_ptr(),
                 ),
                 Logger::Fmi3(Some(f), env) => {
                     f(env, status as i32, category.as_ptr(), message.as_ptr())

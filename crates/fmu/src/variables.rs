@@ -103,6 +103,23 @@ pub struct Variable {
     pub kind: Kind,
 }
 
+impl Variable {
+    /// The independent variable, time (value reference [`TIME_VR`]), every FMU's first.
+    pub fn time() -> Self {
+        Self {
+            name: "time".into(),
+            vr: TIME_VR,
+            causality: Causality::Independent,
+            unit: "s",
+            description: "Simulated time".into(),
+            start: None,
+            min: None,
+            max: None,
+            kind: Kind::Time,
+        }
+    }
+}
+
 /// Wheel names in value-reference order.
 pub const WHEELS: [&str; 4] = ["fl", "fr", "rl", "rr"];
 
@@ -140,17 +157,7 @@ pub fn by_name(name: &str) -> Option<&'static Variable> {
 fn build() -> Vec<Variable> {
     let max_speed_mps = yawlab_maneuvers::MAX_SPEED_KMH / 3.6;
     let max_mu = yawlab_maneuvers::MAX_MU;
-    let mut v = vec![Variable {
-        name: "time".into(),
-        vr: TIME_VR,
-        causality: Causality::Independent,
-        unit: "s",
-        description: "Simulated time".into(),
-        start: None,
-        min: None,
-        max: None,
-        kind: Kind::Time,
-    }];
+    let mut v = vec![Variable::time()];
     let parameters: [(&str, &str, &str, f64, f64, f64, Parameter); PARAMETERS] = [
         (
             "mu_left",

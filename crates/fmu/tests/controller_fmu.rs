@@ -147,3 +147,43 @@ fn fmpy_validates_the_controller_fmu_and_the_mpc_is_refused() {
     let e = export("no_such", "2", "validate").unwrap_err();
     assert!(e.contains("unknown controller 'no_such'"), "{e}");
 }
+
+#[test]
+fn the_importer_reports_what_the_fmu_logged() {
+    use yawlab_controllers::fmu::binary::Slave;
+    use yawlab_controllers::fmu::description::{parse, Version};
+    for (fmi, version, platform) in [
+        ("2", Version::V2, "linux64"),
+        ("3", Version::V3, "x86_64-linux"),
+    ] {
+        let fmu = export("pid", fmi, "logged").unwrap();
+        let dir = out_dir().join(format!("logged_unpacked_{fmi}"));
+        zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap())
+            .unwrap()
+            .extract(&dir)
+            .unwrap();
+        let d = parse(
+            &std::fs::read_to_string(dir.join("modelDescription.xml")).unwrap(),
+            "modelDescription.xml",
+        )
+        .unwrap();
+        let binary = dir.join(format!("binaries/{platform}/yawlab_fmu.so"));
+        let mut slave =
+            Slave::instantiate(version, &binary, &dir.join("resources"), &d.token, "t").unwrap();
+        slave.initialize(0.0).unwrap();
+        // A communication point that is not the FMU's time: an error status, and the FMU's
+        // logged reason (a message with a '%' in it would survive too) in the error.
+        let e = slave.do_step(5.0, 0.01).unwrap_err();
+        assert!(
+            e.contains("returned error") && e.contains("is not the FMU's time"),
+            "{e}"
+        );
+        let e = Slave::instantiate(version, &binary, &dir.join("resources"), "{wrong}", "t")
+            .err()
+            .unwrap();
+        assert!(
+            e.contains("did not instantiate") && e.contains("token"),
+            "{e}"
+        );
+    }
+}
