@@ -187,3 +187,56 @@ fn the_importer_reports_what_the_fmu_logged() {
         );
     }
 }
+
+#[test]
+fn a_bench_grid_runs_the_pid_fmu_beside_the_pid() {
+    use yawlab_bench::grid::Grid;
+    use yawlab_bench::runner::{run_grid, RunOptions};
+    let fmu = export("pid", "2", "grid").unwrap();
+    let dir = out_dir().join("grid");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(&fmu, dir.join("pid.fmu")).unwrap();
+    // The FMU's path is relative to the grid file.
+    let grid_file = dir.join("grid.toml");
+    std::fs::write(
+        &grid_file,
+        "controllers = [\"pid\"]\nmaneuvers = [\"lane_change\", \"sine_with_dwell\"]\n\
+         vehicles = [\"sedan\"]\nroads = [\"dry\", \"wet\"]\nspeeds = [\"nominal\"]\n\
+         [[controller]]\nlabel = \"pid_fmu\"\nkind = \"fmu:pid.fmu\"\n",
+    )
+    .unwrap();
+    let grid = Grid::from_file(&grid_file, Grid::quick()).unwrap();
+    let options = RunOptions {
+        jobs: 2,
+        folder: None,
+        cancel: None,
+    };
+    let records = run_grid(&grid, &options, &|_, _| {}).unwrap();
+    assert_eq!(records.len(), 8);
+    let summaries: Vec<_> = records
+        .iter()
+        .map(|r| {
+            r.summary()
+                .unwrap_or_else(|| panic!("{}: {:?}", r.id, r.outcome))
+        })
+        .collect();
+    for s in &summaries {
+        if s.controller.name == "pid" {
+            let twin = summaries
+                .iter()
+                .find(|t| {
+                    t.controller.name != "pid"
+                        && t.maneuver.name == s.maneuver.name
+                        && t.road == s.road
+                })
+                .expect("the FMU's cell");
+            assert_eq!(s.metrics, twin.metrics, "{}", s.maneuver.name);
+            assert_eq!(s.ending, twin.ending);
+        }
+    }
+    let e = Grid::from_file(&grid_file, Grid::quick()).map(|mut g| {
+        g.controllers[1].kind = "fmu:".into();
+        g.check()
+    });
+    assert!(matches!(e, Ok(Err(_))), "an empty FMU path is refused");
+}
