@@ -36,7 +36,7 @@ def bench(
     and each run's ``runs/<id>/trace.csv``.
 
     ``controllers`` maps a label to a Rust controller's name (``"none"``, ``"pid"``,
-    ``"lqr"``, ``"mpc"``) or a Python policy: a callable taking the observation of
+    ``"lqr"``, ``"mpc"``, ``"fmu:PATH"``: a co-simulation FMU) or a Python policy: a callable taking the observation of
     :class:`yawlab.envs.YawControlEnv` (float64, 11) and returning its action (4 values in
     [-1, 1], clipped), called at ``control_rate_hz`` (a trained agent's ``predict``, say).
     One policy serves all its runs, which go in parallel and interleave their calls: it

@@ -24,7 +24,8 @@ def run_maneuver(
     """Run the catalogue maneuver ``name`` on ``vehicle`` (a preset or TOML file).
 
     ``controller`` is a Rust controller's name (``"none"``, ``"pid"``, ``"lqr"``,
-    ``"mpc"``, with its parameters in ``config``) run by the Rust loop, or a Python policy:
+    ``"mpc"``, or ``"fmu:PATH"``, a co-simulation FMU; its parameters in ``config``) run
+    by the Rust loop, or a Python policy:
     a callable taking the observation of :class:`yawlab.envs.YawControlEnv` (float64, 11)
     and returning its action (4 values in [-1, 1]), called at ``control_rate_hz``.
     ``options`` are those of ``yawlab._core.Episode`` (``speed_kmh``, ``mu``, ``split_mu``,
@@ -36,7 +37,11 @@ def run_maneuver(
 
     Returns a dict: ``ending``, ``metrics`` (the maneuver's, as dicts with name, value, unit,
     criterion, passed), ``trace`` (channel name -> array, one value per plant step; a pandas
-    DataFrame with ``dataframe=True``), ``simulated_s``.
+    DataFrame with ``dataframe=True``), ``simulated_s``; for a Rust controller also its
+    ``controller_statistics`` (dicts as the metrics'; an FMU's ``FMU failed at``, -1 when it
+    did not), ``realtime_factor`` and ``controller_calls``. A controller's ``config`` is a
+    dict of numbers, bools and strings; a dict inside it is a TOML table (the MPC's
+    ``fallback_pid``, an FMU's ``inputs`` and ``outputs`` mapping).
     """
     if isinstance(controller, str):
         if options.get("base_controller") is not None:

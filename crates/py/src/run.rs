@@ -30,23 +30,37 @@ fn toml_table(config: Option<&Bound<'_, PyDict>>) -> PyResult<toml::Table> {
     };
     for (k, v) in config.iter() {
         let key: String = k.extract()?;
-        let value = if v.is_instance_of::<PyBool>() {
-            toml::Value::Boolean(v.extract()?)
-        } else if v.is_instance_of::<PyInt>() {
-            toml::Value::Integer(v.extract()?)
-        } else if v.is_instance_of::<PyFloat>() {
-            toml::Value::Float(v.extract()?)
-        } else if v.is_instance_of::<PyString>() {
-            toml::Value::String(v.extract()?)
-        } else {
-            return Err(PyTypeError::new_err(format!(
-                "controller parameter {key:?}: a number, bool or str, not {}",
-                v.get_type().name()?
-            )));
-        };
+        let value = toml_value(&key, &v)?;
         table.insert(key, value);
     }
     Ok(table)
+}
+
+/// A parameter's value: a number, bool or str, or a dict of them (a TOML table such as the
+/// MPC's `fallback_pid` or an FMU controller's `inputs` and `outputs`).
+fn toml_value(key: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
+    Ok(if v.is_instance_of::<PyBool>() {
+        toml::Value::Boolean(v.extract()?)
+    } else if v.is_instance_of::<PyInt>() {
+        toml::Value::Integer(v.extract()?)
+    } else if v.is_instance_of::<PyFloat>() {
+        toml::Value::Float(v.extract()?)
+    } else if v.is_instance_of::<PyString>() {
+        toml::Value::String(v.extract()?)
+    } else if let Ok(d) = v.cast::<PyDict>() {
+        let mut table = toml::Table::new();
+        for (k, x) in d.iter() {
+            let sub: String = k.extract()?;
+            let value = toml_value(&format!("{key}.{sub}"), &x)?;
+            table.insert(sub, value);
+        }
+        toml::Value::Table(table)
+    } else {
+        return Err(PyTypeError::new_err(format!(
+            "controller parameter {key:?}: a number, bool, str or dict, not {}",
+            v.get_type().name()?
+        )));
+    })
 }
 
 /// Run `maneuver` with the Rust controller `controller` ("none", "pid", "lqr", "mpc") and
@@ -111,6 +125,12 @@ pub(crate) fn run_maneuver<'py>(
         .map(|m| crate::episode::metric_dict(py, m))
         .collect();
     d.set_item("metrics", metrics?)?;
+    let statistics: PyResult<Vec<_>> = result
+        .controller_statistics
+        .iter()
+        .map(|m| crate::episode::metric_dict(py, m))
+        .collect();
+    d.set_item("controller_statistics", statistics?)?;
     d.set_item("trace", trace_dict(py, &result.trace)?)?;
     d.set_item("simulated_s", result.simulated_s)?;
     d.set_item("realtime_factor", result.realtime_factor())?;

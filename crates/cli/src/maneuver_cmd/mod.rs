@@ -79,9 +79,9 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), CmdError> {
             known("maneuvers", &CATALOGUE)
         )));
     }
-    if !CONTROLLERS.iter().any(|(n, _)| *n == cli.controller) {
+    if !yawlab_controllers::is_known(&cli.controller) {
         return Err(CmdError::Usage(format!(
-            "unknown controller '{}'; {}",
+            "unknown controller '{}'; {}\n  fmu:PATH  a co-simulation FMU (FMI 2.0 or 3.0)",
             cli.controller,
             known("controllers", &CONTROLLERS)
         )));
@@ -230,6 +230,11 @@ fn write_list(out: &mut dyn Write) -> std::io::Result<()> {
     for (n, d) in CONTROLLERS {
         writeln!(out, "  {n:<width$}  {d}")?;
     }
+    writeln!(
+        out,
+        "  {:<width$}  a co-simulation FMU (FMI 2.0 or 3.0) fed by name (see the README)",
+        "fmu:PATH"
+    )?;
     writeln!(
         out,
         "\nvehicles (--vehicle): the presets {}, or a parameter file (.toml)",
