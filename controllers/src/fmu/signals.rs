@@ -60,8 +60,13 @@ pub enum Signal {
     DriverTargetSpeedValid,
 }
 
-/// Every input signal with its name.
-pub fn signals() -> Vec<(String, Signal)> {
+/// Every input signal with its name (built once).
+pub fn signals() -> &'static [(String, Signal)] {
+    static TABLE: std::sync::OnceLock<Vec<(String, Signal)>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(build_signals)
+}
+
+fn build_signals() -> Vec<(String, Signal)> {
     let mut v: Vec<(String, Signal)> = [
         ("time_s", Signal::Time),
         ("speed_mps", Signal::Speed),
@@ -170,8 +175,13 @@ pub const TELEMETRY: [&str; 6] = [
     "yaw_moment_applied_nm",
 ];
 
-/// Every output with its name.
-pub fn outputs() -> Vec<(String, Output)> {
+/// Every output with its name (built once).
+pub fn outputs() -> &'static [(String, Output)] {
+    static TABLE: std::sync::OnceLock<Vec<(String, Output)>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(build_outputs)
+}
+
+fn build_outputs() -> Vec<(String, Output)> {
     let mut v = Vec::new();
     for (i, w) in WHEELS.iter().enumerate() {
         v.push((format!("drive_delta_{w}_nm"), Output::DriveDelta(i)));
@@ -241,7 +251,7 @@ mod tests {
         };
         let values: Vec<f64> = signals().iter().map(|(_, g)| g.value(&s, &d)).collect();
         assert_eq!(from_values(&values), (s, d));
-        let names: Vec<String> = signals().into_iter().map(|(n, _)| n).collect();
+        let names: Vec<&String> = signals().iter().map(|(n, _)| n).collect();
         let mut unique = names.clone();
         unique.sort();
         unique.dedup();

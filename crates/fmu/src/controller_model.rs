@@ -10,7 +10,7 @@
 
 use std::sync::OnceLock;
 
-use yawlab_controllers::fmu::signals::{from_values, outputs, signals, Output};
+use yawlab_controllers::fmu::signals::{from_values, outputs, signals};
 use yawlab_controllers::CopyableController;
 use yawlab_sim::{ActuatorCommand, ControllerTelemetry};
 
@@ -44,7 +44,7 @@ pub fn variables() -> &'static [Variable] {
     static TABLE: OnceLock<Vec<Variable>> = OnceLock::new();
     TABLE.get_or_init(|| {
         let mut v = vec![Variable::time()];
-        for (i, (name, _)) in signals().into_iter().enumerate() {
+        for (i, (name, _)) in signals().iter().enumerate() {
             if name == "time_s" {
                 continue;
             }
@@ -54,8 +54,8 @@ pub fn variables() -> &'static [Variable] {
                 format!("The harness's {name}")
             };
             v.push(Variable {
-                unit: unit(&name),
-                name,
+                unit: unit(name),
+                name: name.clone(),
                 vr: INPUT_VR + i as u32,
                 causality: Causality::Input,
                 description,
@@ -65,11 +65,11 @@ pub fn variables() -> &'static [Variable] {
                 kind: Kind::Signal(i),
             });
         }
-        for (i, (name, _)) in outputs().into_iter().enumerate() {
+        for (i, (name, _)) in outputs().iter().enumerate() {
             v.push(Variable {
-                unit: unit(&name),
+                unit: unit(name),
                 description: format!("The controller's {name}"),
-                name,
+                name: name.clone(),
                 vr: OUTPUT_VR + i as u32,
                 causality: Causality::Output,
                 start: None,
@@ -226,10 +226,7 @@ impl Model for ControllerModel {
             Kind::Time => self.time_s,
             Kind::Signal(i) => self.inputs[i],
             Kind::Command(i) => {
-                let (name, output): (String, Output) = outputs()
-                    .into_iter()
-                    .nth(i)
-                    .ok_or_else(|| format!("no output {i}"))?;
+                let (name, output) = outputs().get(i).ok_or_else(|| format!("no output {i}"))?;
                 let (_, command, telemetry) = self.update();
                 let x = output.value(command, telemetry);
                 if !x.is_finite() {
