@@ -88,6 +88,16 @@ pub struct SuspensionParams {
     /// transfer through the springs).
     #[serde(default)]
     pub pitch_centre_height_m: f64,
+    /// Camber of the front wheels relative to the road per radian of body roll, rad/rad
+    /// (ISO 8855 inclination, both wheels alike: 1, the wheels lean with the body; 0, they
+    /// stay upright, the default; independent suspensions are typically 0.4-0.8, a beam
+    /// axle about 0). It feeds the tires' camber input (camber thrust and the camber terms
+    /// of the Magic Formula and PAC89).
+    #[serde(default)]
+    pub camber_per_roll_front: f64,
+    /// Camber of the rear wheels per radian of body roll, rad/rad (as the front's).
+    #[serde(default)]
+    pub camber_per_roll_rear: f64,
 }
 
 /// Wheel spin inertia and unsprung masses.

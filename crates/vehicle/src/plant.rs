@@ -46,8 +46,9 @@
 //! - Actuators: first-order lags on drive and brake torque, clamped to their limits; an open
 //!   differential gives both wheels of an axle the mean of their commands.
 //!
-//! Not modelled: suspension kinematics (roll steer, camber change), vertical tire dynamics,
-//! steering compliance. The roll and pitch angles only carry the load transfer.
+//! Suspension kinematics: camber from body roll (`camber_per_roll_*`, zero by default).
+//! Not modelled: roll steer, camber from wheel travel, vertical tire dynamics, steering
+//! compliance. Otherwise the roll and pitch angles only carry the load transfer.
 
 use yawlab_tire::slip::low_speed_factor;
 use yawlab_tire::slip::rolling_direction;
@@ -95,8 +96,10 @@ struct Derived {
     /// Per wheel: is it driven, and its brake limit, N*m.
     driven: [bool; 4],
     brake_max_nm: [f64; 4],
-    /// Camber of each wheel in ISO-W (positive rotating about +x), rad.
+    /// Static camber of each wheel in ISO-W (positive rotating about +x), rad.
     camber_rad: [f64; 4],
+    /// Camber of each wheel per body roll, rad/rad (ISO-W, roll positive about +x).
+    camber_per_roll: [f64; 4],
     /// Rolling resistance coefficient added for tires whose file has none.
     rolling_resistance_fallback: [f64; 4],
     /// Low-speed carcass damping per wheel (longitudinal, lateral), N*s/m.
@@ -657,7 +660,7 @@ impl Vehicle {
                 fz_n: fz[i],
                 kappa,
                 alpha_rad: alpha,
-                gamma_rad: d.camber_rad[i],
+                gamma_rad: d.camber_rad[i] + d.camber_per_roll[i] * s.roll_rad,
                 vx_mps: vcx,
                 mu,
             };
@@ -1020,6 +1023,13 @@ fn derive(p: &VehicleParams, front: &Tire, rear: &Tire) -> Derived {
             w.static_camber_front_rad,
             -w.static_camber_rear_rad,
             w.static_camber_rear_rad,
+        ],
+        // Roll about +x leans the body's top to -y, the wheels' with it by the gain.
+        camber_per_roll: [
+            p.suspension.camber_per_roll_front,
+            p.suspension.camber_per_roll_front,
+            p.suspension.camber_per_roll_rear,
+            p.suspension.camber_per_roll_rear,
         ],
         rolling_resistance_fallback: [0.0; 4],
         low_speed_damping_ns_per_m: [(0.0, 0.0); 4],

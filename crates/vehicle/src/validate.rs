@@ -14,6 +14,9 @@ const MAX_ROAD_WHEEL_ANGLE_RAD: f64 = 1.2;
 const MIN_CENTRE_HEIGHT_M: f64 = -0.5;
 /// Largest accepted static camber magnitude, rad (about 11.5 deg).
 const MAX_STATIC_CAMBER_RAD: f64 = 0.2;
+/// Largest accepted camber change per roll, rad/rad (a suspension that leans its wheels 1.5
+/// times the body's roll, or recovers 1.5 times it, is beyond any car's).
+const MAX_CAMBER_PER_ROLL: f64 = 1.5;
 /// Largest accepted rolling resistance coefficient, dimensionless.
 const MAX_ROLLING_RESISTANCE: f64 = 0.1;
 
@@ -114,6 +117,23 @@ pub(crate) fn validate(p: &VehicleParams, file: &str) -> Result<(), VehicleError
         (MIN_CENTRE_HEIGHT_M..=h).contains(&s.pitch_centre_height_m),
         || format!("must be in [{MIN_CENTRE_HEIGHT_M}, geometry.cg_height_m = {h}] m"),
     )?;
+
+    for (key, v) in [
+        ("suspension.camber_per_roll_front", s.camber_per_roll_front),
+        ("suspension.camber_per_roll_rear", s.camber_per_roll_rear),
+    ] {
+        c.rule(
+            key,
+            v,
+            (-MAX_CAMBER_PER_ROLL..=MAX_CAMBER_PER_ROLL).contains(&v),
+            || {
+                format!(
+                    "must be in [-{MAX_CAMBER_PER_ROLL}, {MAX_CAMBER_PER_ROLL}] rad of camber \
+                     per rad of roll (1: the wheels lean with the body)"
+                )
+            },
+        )?;
+    }
 
     let w = &p.wheels;
     c.positive("wheels.spin_inertia_kgm2", w.spin_inertia_kgm2, "kg*m^2")?;
