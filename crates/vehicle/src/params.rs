@@ -98,6 +98,15 @@ pub struct SuspensionParams {
     /// Camber of the rear wheels per radian of body roll, rad/rad (as the front's).
     #[serde(default)]
     pub camber_per_roll_rear: f64,
+    /// Roll steer of the front wheels: road-wheel angle per radian of body roll, rad/rad
+    /// (ISO 8855 signs: in a left turn the body rolls positive, so a negative value steers
+    /// the front wheels out of the turn, understeer; default 0).
+    #[serde(default)]
+    pub roll_steer_front: f64,
+    /// Roll steer of the rear wheels, rad/rad (ISO signs as the front's: a positive value
+    /// steers them left in a left turn, with the front wheels: understeer; default 0).
+    #[serde(default)]
+    pub roll_steer_rear: f64,
 }
 
 /// Wheel spin inertia and unsprung masses.

@@ -46,9 +46,9 @@
 //! - Actuators: first-order lags on drive and brake torque, clamped to their limits; an open
 //!   differential gives both wheels of an axle the mean of their commands.
 //!
-//! Suspension kinematics: camber from body roll (`camber_per_roll_*`, zero by default).
-//! Not modelled: roll steer, camber from wheel travel, vertical tire dynamics, steering
-//! compliance. Otherwise the roll and pitch angles only carry the load transfer.
+//! Suspension kinematics: camber and roll steer from body roll (`camber_per_roll_*`,
+//! `roll_steer_*`, zero by default). Not modelled: camber and steer from wheel travel,
+//! vertical tire dynamics, compliance. Otherwise the roll and pitch angles only carry the load transfer.
 
 use yawlab_tire::slip::low_speed_factor;
 use yawlab_tire::slip::rolling_direction;
@@ -100,6 +100,8 @@ struct Derived {
     camber_rad: [f64; 4],
     /// Camber of each wheel per body roll, rad/rad (ISO-W, roll positive about +x).
     camber_per_roll: [f64; 4],
+    /// Road-wheel angle of each wheel per body roll, rad/rad.
+    roll_steer: [f64; 4],
     /// Rolling resistance coefficient added for tires whose file has none.
     rolling_resistance_fallback: [f64; 4],
     /// Low-speed carcass damping per wheel (longitudinal, lateral), N*s/m.
@@ -130,6 +132,8 @@ struct Commands {
 /// A wheel's kinematics within one evaluation of the equations.
 #[derive(Clone, Copy, Debug, Default)]
 struct WheelKinematics {
+    /// Road-wheel angle (the command's and the roll steer), rad.
+    steer_rad: f64,
     /// Sine and cosine of the road-wheel angle.
     sin_d: f64,
     cos_d: f64,
@@ -637,7 +641,13 @@ impl Vehicle {
         for i in 0..4 {
             let tire = &self.tires[i];
             let (xi, yi) = d.position_m[i];
-            let (sin_d, cos_d) = cmd.steer_sin_cos[i];
+            // Roll steer adds to the commanded angle (no cost when it is zero).
+            let (steer, (sin_d, cos_d)) = if d.roll_steer[i] == 0.0 {
+                (cmd.steer_rad[i], cmd.steer_sin_cos[i])
+            } else {
+                let a = cmd.steer_rad[i] + d.roll_steer[i] * s.roll_rad;
+                (a, a.sin_cos())
+            };
             let vbx = s.vx_mps - s.yaw_rate_radps * yi;
             let vby = s.vy_mps + s.yaw_rate_radps * xi;
             let vcx = vbx * cos_d + vby * sin_d;
@@ -665,6 +675,7 @@ impl Vehicle {
                 mu,
             };
             kin[i] = WheelKinematics {
+                steer_rad: steer,
                 sin_d,
                 cos_d,
                 vcx,
@@ -699,6 +710,7 @@ impl Vehicle {
         for i in 0..4 {
             let (xi, yi) = d.position_m[i];
             let WheelKinematics {
+                steer_rad,
                 sin_d,
                 cos_d,
                 vcx,
@@ -768,7 +780,7 @@ impl Vehicle {
 
             if let Some(out) = outputs.as_deref_mut() {
                 let wheels: &mut WheelOutputs = &mut out.wheels;
-                wheels.steer_angle_rad[i] = cmd.steer_rad[i];
+                wheels.steer_angle_rad[i] = steer_rad;
                 wheels.speed_radps[i] = omega;
                 wheels.kappa[i] = kappa;
                 wheels.alpha_rad[i] = alpha;
@@ -1030,6 +1042,12 @@ fn derive(p: &VehicleParams, front: &Tire, rear: &Tire) -> Derived {
             p.suspension.camber_per_roll_front,
             p.suspension.camber_per_roll_rear,
             p.suspension.camber_per_roll_rear,
+        ],
+        roll_steer: [
+            p.suspension.roll_steer_front,
+            p.suspension.roll_steer_front,
+            p.suspension.roll_steer_rear,
+            p.suspension.roll_steer_rear,
         ],
         rolling_resistance_fallback: [0.0; 4],
         low_speed_damping_ns_per_m: [(0.0, 0.0); 4],

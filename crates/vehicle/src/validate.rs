@@ -17,6 +17,8 @@ const MAX_STATIC_CAMBER_RAD: f64 = 0.2;
 /// Largest accepted camber change per roll, rad/rad (a suspension that leans its wheels 1.5
 /// times the body's roll, or recovers 1.5 times it, is beyond any car's).
 const MAX_CAMBER_PER_ROLL: f64 = 1.5;
+/// Largest accepted roll steer, rad/rad (cars: up to about 0.3).
+const MAX_ROLL_STEER: f64 = 1.0;
 /// Largest accepted rolling resistance coefficient, dimensionless.
 const MAX_ROLLING_RESISTANCE: f64 = 0.1;
 
@@ -130,6 +132,23 @@ pub(crate) fn validate(p: &VehicleParams, file: &str) -> Result<(), VehicleError
                 format!(
                     "must be in [-{MAX_CAMBER_PER_ROLL}, {MAX_CAMBER_PER_ROLL}] rad of camber \
                      per rad of roll (1: the wheels lean with the body)"
+                )
+            },
+        )?;
+    }
+
+    for (key, v) in [
+        ("suspension.roll_steer_front", s.roll_steer_front),
+        ("suspension.roll_steer_rear", s.roll_steer_rear),
+    ] {
+        c.rule(
+            key,
+            v,
+            (-MAX_ROLL_STEER..=MAX_ROLL_STEER).contains(&v),
+            || {
+                format!(
+                    "must be in [-{MAX_ROLL_STEER}, {MAX_ROLL_STEER}] rad of road-wheel angle \
+                     per rad of roll"
                 )
             },
         )?;

@@ -1,3 +1,7 @@
+//! Roll steer (`suspension.roll_steer_front` / `_rear`): a steer `eps phi` per axle, so at a
+//! fixed road-wheel angle the steady yaw rate of the single-track model scales by
+//! `(delta + eps_f phi - eps_r phi) / delta` (front and rear steer enter as their difference).
+//!
 //! Camber from body roll (`suspension.camber_per_roll_front` / `_rear`): the tires' camber
 //! thrust has the ISO 8855 sign (a wheel leaning to the right, gamma > 0, pushes to the right,
 //! Fy < 0, at zero slip; with ISO slip angles `C_alpha = dFy/dalpha < 0` too), and in steady
@@ -60,6 +64,13 @@ fn vehicle(preset: &str, front: f64, rear: f64) -> Vehicle {
     let (mut p, f, r) = load_vehicle_parts(preset).unwrap();
     p.suspension.camber_per_roll_front = front;
     p.suspension.camber_per_roll_rear = rear;
+    Vehicle::new(p, f, r).unwrap()
+}
+
+fn roll_steering(preset: &str, front: f64, rear: f64) -> Vehicle {
+    let (mut p, f, r) = load_vehicle_parts(preset).unwrap();
+    p.suspension.roll_steer_front = front;
+    p.suspension.roll_steer_rear = rear;
     Vehicle::new(p, f, r).unwrap()
 }
 
@@ -154,6 +165,57 @@ fn roll_camber_changes_the_steady_yaw_rate_as_the_single_track_model_says() {
             );
         }
     }
+}
+
+#[test]
+fn roll_steer_changes_the_steady_yaw_rate_as_the_single_track_model_says() {
+    let (v, delta) = (22.0, 0.02);
+    let s0 = corner(&roll_steering("sedan", 0.0, 0.0), v, delta);
+    for (ef, er) in [(-0.1, 0.0), (0.0, 0.1), (0.05, -0.05)] {
+        let car = roll_steering("sedan", ef, er);
+        let s = corner(&car, v, delta);
+        let predicted = s0.yaw_rate_radps * (delta + (ef - er) * s.roll_rad) / delta;
+        let change = s.yaw_rate_radps - s0.yaw_rate_radps;
+        let predicted_change = predicted - s0.yaw_rate_radps;
+        eprintln!(
+            "roll steer {ef}/{er}: {:+.2} %, predicted {:+.2} %",
+            100.0 * change / s0.yaw_rate_radps,
+            100.0 * predicted_change / s0.yaw_rate_radps
+        );
+        assert!(
+            change.abs() > 0.01 * s0.yaw_rate_radps,
+            "{ef}/{er}: {change}"
+        );
+        // Within 7 % (measured: front -0.1 -9.70 % against -10.01 %, rear +0.1 -9.69 %
+        // against -10.01 %, both +11.84 % against +12.40 %; a 10 % change in yaw rate is no
+        // longer small, and the axle loads move with it).
+        assert!(
+            (change / predicted_change - 1.0).abs() < 0.07,
+            "{ef}/{er}: change {change} rad/s, the model's {predicted_change} rad/s"
+        );
+        // The wheels' reported angles include it.
+        let out = car.outputs(
+            &s,
+            &VehicleInput {
+                steering_wheel_angle_rad: delta * car.params().steering.ratio,
+                ..VehicleInput::default()
+            },
+            &Road::uniform(1.0),
+        );
+        let rear = out.wheels.steer_angle_rad[2];
+        assert!(
+            (rear - er * s.roll_rad).abs() < 1e-12,
+            "rear wheel angle {rear}"
+        );
+    }
+    let text = yawlab_vehicle::preset_toml("sedan")
+        .unwrap()
+        .replace("[suspension]\n", "[suspension]\nroll_steer_rear = -3.0\n");
+    let e = refusal(&text);
+    assert!(
+        e.contains("suspension.roll_steer_rear") && e.contains("-3"),
+        "{e}"
+    );
 }
 
 /// Why a sedan with the TOML `text` is refused (reading or building it).
