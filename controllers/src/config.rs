@@ -195,6 +195,14 @@ pub enum ConfigError {
         /// The controller chosen.
         chosen: String,
     },
+    /// A controller from a file (an FMU) that cannot be loaded or fed.
+    #[error("controller '{controller}': {why}")]
+    Load {
+        /// Controller name (`fmu:PATH`).
+        controller: String,
+        /// Why.
+        why: String,
+    },
     /// The vehicle cannot carry this controller (e.g. no actuator to allocate to).
     #[error("controller '{controller}' cannot drive this vehicle: {why}")]
     Vehicle {

@@ -158,9 +158,10 @@ pub fn build_copyable(
     config: &toml::Table,
 ) -> Result<Box<dyn CopyableController>, ConfigError> {
     if name == "mpc" || is_fmu(name) {
-        return Err(ConfigError::Vehicle {
+        return Err(ConfigError::Load {
             controller: name.into(),
-            why: "its state cannot be copied (the MPC's solver workspace, an FMU's instance):                   only none, pid and lqr can be exported as FMUs"
+            why: "its state cannot be copied (the MPC's solver workspace, an FMU's instance): \
+                  only none, pid and lqr can be exported as FMUs"
                 .into(),
         });
     }

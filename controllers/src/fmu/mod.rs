@@ -214,7 +214,7 @@ impl FmuController {
     /// Load the FMU at `path` with `config` (see the module documentation).
     pub fn load(path: &Path, config: &toml::Table) -> Result<Self, ConfigError> {
         let name = format!("{PREFIX}{}", path.display());
-        let vehicle_error = |why: String| ConfigError::Vehicle {
+        let load_error = |why: String| ConfigError::Load {
             controller: name.clone(),
             why,
         };
@@ -222,7 +222,7 @@ impl FmuController {
         let input_map = mapping(&mut config, "inputs")?;
         let output_map = mapping(&mut config, "outputs")?;
         let p = Params::read(&name, &PARAMS, &config)?;
-        let unpacked = unpack(path).map_err(vehicle_error)?;
+        let unpacked = unpack(path).map_err(load_error)?;
         let d = &unpacked.description;
         let signals = signals::signals();
         let outputs = signals::outputs();
@@ -245,7 +245,7 @@ impl FmuController {
             path,
         )?;
         if let Some(other) = d.other_io.first() {
-            return Err(vehicle_error(format!(
+            return Err(load_error(format!(
                 "its input or output {other:?} is not a scalar Real (Float64): the harness \
                  exchanges only those"
             )));
@@ -262,7 +262,7 @@ impl FmuController {
                 Causality::Input => {
                     let h = harness_name(&v.name, &input_map);
                     let signal = signals.iter().find(|(n, _)| *n == h).ok_or_else(|| {
-                        vehicle_error(format!(
+                        load_error(format!(
                             "its input {:?} is no harness signal: name it in [inputs] \
                              ({:?} = \"yaw_rate_radps\", say); the signals are: {}",
                             v.name,
@@ -291,7 +291,7 @@ impl FmuController {
             .iter()
             .any(|(_, o)| !matches!(o, Output::Telemetry(_)))
         {
-            return Err(vehicle_error(format!(
+            return Err(load_error(format!(
                 "none of its outputs ({}) is a command the harness reads \
                  (drive_delta_fl_nm, brake_delta_fl_nm, ..., steer_addition_rad): name them \
                  in [outputs]",
@@ -307,7 +307,7 @@ impl FmuController {
             r if r > 0.0 => r,
             _ => d.step_s.map_or(100.0, |s| 1.0 / s),
         };
-        let folder = platform(d.version).map_err(vehicle_error)?;
+        let folder = platform(d.version).map_err(load_error)?;
         let binary: PathBuf = unpacked
             .dir
             .path()
@@ -315,7 +315,7 @@ impl FmuController {
             .join(folder)
             .join(library_file(&d.model_identifier));
         if !binary.is_file() {
-            return Err(vehicle_error(format!(
+            return Err(load_error(format!(
                 "it has no binary for this platform ({} in the archive)",
                 binary
                     .strip_prefix(unpacked.dir.path())
@@ -325,7 +325,7 @@ impl FmuController {
         }
         let resources = unpacked.dir.path().join("resources");
         let slave = Slave::instantiate(d.version, &binary, &resources, &d.token, &d.model_name)
-            .map_err(vehicle_error)?;
+            .map_err(load_error)?;
         let n_in = input_vr.len();
         let n_out = output_vr.len();
         Ok(Self {
