@@ -55,6 +55,11 @@ pub fn names() -> Vec<&'static str> {
     CONTROLLERS.iter().map(|(n, _)| *n).collect()
 }
 
+/// The controllers' names for an error message: the registry's and `fmu:PATH`.
+pub fn known_names() -> String {
+    format!("{}, fmu:PATH", names().join(", "))
+}
+
 /// Whether `name` names a controller: one of [`CONTROLLERS`] or `fmu:PATH` (the file is
 /// read when the controller is built).
 pub fn is_known(name: &str) -> bool {
@@ -99,7 +104,7 @@ pub fn build(
     }
     let specs = params(name).ok_or_else(|| ConfigError::UnknownController {
         name: name.into(),
-        known: format!("{}, fmu:PATH", names().join(", ")),
+        known: known_names(),
     })?;
     // The MPC's fallback PID takes its own keys from a [fallback_pid] table.
     let mut config = config.clone();
@@ -167,7 +172,7 @@ pub fn build_copyable(
     }
     let specs = params(name).ok_or_else(|| ConfigError::UnknownController {
         name: name.into(),
-        known: format!("{}, fmu:PATH", names().join(", ")),
+        known: known_names(),
     })?;
     let p = Params::read(name, &specs, config)?;
     if name == "none" {

@@ -451,7 +451,7 @@ impl Grid {
                 return Err(GridError::Unknown {
                     what: "controller",
                     name: c.kind.clone(),
-                    known: format!("{}, fmu:PATH", yawlab_controllers::names().join(", ")),
+                    known: yawlab_controllers::known_names(),
                 });
             }
             if self
