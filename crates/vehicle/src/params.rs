@@ -107,6 +107,60 @@ pub struct SuspensionParams {
     /// steers them left in a left turn, with the front wheels: understeer; default 0).
     #[serde(default)]
     pub roll_steer_rear: f64,
+    /// Camber change of a front wheel per metre of its bump travel, rad/m (camber positive
+    /// with the wheel's top outward, bump positive compressing the spring: a double wishbone
+    /// or strut gains negative camber in bump, so typically -0.1 to -0.6 rad/m; 0, the
+    /// default). This is CommonRoad's `D_f` as it stands. The travel is the plant's per-wheel
+    /// travel (module doc of `plant`): body roll and pitch at the wheel less the tire's
+    /// deflection. Camber relative to the road is `camber_per_roll * phi` plus this term.
+    #[serde(default)]
+    pub camber_per_bump_front_rad_per_m: f64,
+    /// Camber change of a rear wheel per metre of bump, rad/m (as the front's; CommonRoad's
+    /// `D_r`).
+    #[serde(default)]
+    pub camber_per_bump_rear_rad_per_m: f64,
+    /// Quadratic camber change of a front wheel per square metre of bump, rad/m^2 (camber
+    /// top outward; CommonRoad's `E_f` with its sign changed, since its travel is positive
+    /// in rebound; default 0).
+    #[serde(default)]
+    pub camber_per_bump2_front_rad_per_m2: f64,
+    /// Quadratic camber change of a rear wheel, rad/m^2 (as the front's; minus CommonRoad's
+    /// `E_r`).
+    #[serde(default)]
+    pub camber_per_bump2_rear_rad_per_m2: f64,
+    /// Bump steer of the front wheels: toe-in per metre of a wheel's bump travel, rad/m
+    /// (positive: the wheel's front turns toward the car's centreline as it rises; typical
+    /// road cars within +-0.05 rad/m; default 0). In body roll the outer wheel rises and
+    /// the inner one falls, so toe-in in bump steers an axle into the turn, like positive
+    /// roll steer: oversteer at the front (front axles are set to toe-out in bump),
+    /// understeer at the rear.
+    #[serde(default)]
+    pub bump_steer_front_rad_per_m: f64,
+    /// Bump steer of the rear wheels: toe-in per metre of bump, rad/m (as the front's).
+    #[serde(default)]
+    pub bump_steer_rear_rad_per_m: f64,
+    /// Lateral-force compliance steer of the front wheels: road-wheel angle per newton of
+    /// the wheel's own lateral force, rad/N (ISO 8855 signs: negative turns a wheel away
+    /// from the force it carries, understeer at the front; typical -0.2 to -0.05 deg/kN,
+    /// i.e. -3.5e-6 to -0.9e-6 rad/N; default 0). Needs `tires.slip_dynamics =
+    /// "relaxation"`: the force is the tire's slip state's, so the steer follows it with the
+    /// tire's lag and without an algebraic loop.
+    #[serde(default)]
+    pub compliance_steer_front_rad_per_n: f64,
+    /// Compliance steer of the rear wheels, rad/N (ISO signs as the front's: positive turns
+    /// a rear wheel toward its force, with the front wheels: understeer).
+    #[serde(default)]
+    pub compliance_steer_rear_rad_per_n: f64,
+    /// Lateral compliance of a front wheel's suspension (bushes, links) in series with its
+    /// tire, m/N (typical 2e-6 to 1e-5; default 0). The contact patch's base moves with the
+    /// force, which lengthens the tire's lateral relaxation length by `C_alpha * value`
+    /// (cornering stiffness at the running load; Pacejka, Tire and Vehicle Dynamics, 3rd ed.,
+    /// sec. 7.2): the lag the compliance adds. Needs `tires.slip_dynamics = "relaxation"`.
+    #[serde(default)]
+    pub lateral_compliance_front_m_per_n: f64,
+    /// Lateral compliance of a rear wheel's suspension, m/N (as the front's).
+    #[serde(default)]
+    pub lateral_compliance_rear_m_per_n: f64,
 }
 
 /// Wheel spin inertia and unsprung masses.

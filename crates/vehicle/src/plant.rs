@@ -46,9 +46,20 @@
 //! - Actuators: first-order lags on drive and brake torque, clamped to their limits; an open
 //!   differential gives both wheels of an axle the mean of their commands.
 //!
-//! Suspension kinematics: camber and roll steer from body roll (`camber_per_roll_*`,
-//! `roll_steer_*`, zero by default). Not modelled: camber and steer from wheel travel,
-//! vertical tire dynamics, compliance. Otherwise the roll and pitch angles only carry the load transfer.
+//! Suspension kinematics and compliance (every coefficient zero by default, and free when
+//! zero; units and signs in [`crate::params::SuspensionParams`]):
+//! - camber and steer from body roll (`camber_per_roll_*`, `roll_steer_*`);
+//! - camber (linear and quadratic) and toe from each wheel's bump travel
+//!   (`camber_per_bump*_*`, `bump_steer_*`). The plant resolves a wheel's travel from the
+//!   body's roll and pitch at the wheel, less the tire's deflection under the load transfer
+//!   (the tire file's vertical stiffness): `z_i = -y_i phi + x_i theta - dFz_i / k_z`. There
+//!   is no heave: downforce and grade move no wheel, and the static position is zero travel;
+//! - lateral-force compliance steer (`compliance_steer_*`): the road-wheel angle follows the
+//!   force of the tire's slip state, and lateral compliance (`lateral_compliance_*`), which
+//!   adds `C_alpha c` to the tire's lateral relaxation length (both need transient slip).
+//!
+//! Not modelled: the tires' vertical dynamics and unsprung motion (loads are algebraic), the
+//! steering system's own compliance.
 
 use yawlab_tire::slip::low_speed_factor;
 use yawlab_tire::slip::rolling_direction;
@@ -102,6 +113,24 @@ struct Derived {
     camber_per_roll: [f64; 4],
     /// Road-wheel angle of each wheel per body roll, rad/rad.
     roll_steer: [f64; 4],
+    /// Camber of each wheel (ISO-W) per metre of its bump travel, rad/m, and per square
+    /// metre, rad/m^2.
+    camber_per_bump: [f64; 4],
+    camber_per_bump2: [f64; 4],
+    /// Road-wheel angle of each wheel per metre of its bump travel, rad/m.
+    bump_steer: [f64; 4],
+    /// Road-wheel angle of each wheel per newton of its lateral force, rad/N.
+    compliance_steer: [f64; 4],
+    /// Lateral compliance of each wheel's suspension, m/N.
+    lateral_compliance_m_per_n: [f64; 4],
+    /// The tires' vertical compliance, m/N (their deflection is not suspension travel).
+    tire_compliance_m_per_n: [f64; 4],
+    /// Does any wheel's camber or steer follow its travel (then the travel is resolved)?
+    travel_kinematics: bool,
+    /// Does any wheel's steer follow body roll, travel or force?
+    steer_kinematics: bool,
+    /// Does any wheel's steer follow its lateral force?
+    force_steer: bool,
     /// Rolling resistance coefficient added for tires whose file has none.
     rolling_resistance_fallback: [f64; 4],
     /// Low-speed carcass damping per wheel (longitudinal, lateral), N*s/m.
@@ -606,6 +635,7 @@ impl Vehicle {
             sus.roll_centre_height_rear_m,
         ];
         let mut fz = [0.0; 4];
+        let mut deflection_load_n = [0.0; 4];
         for axle in 0..2 {
             let lateral = (share[axle] * roll_moment
                 + (ms_axle[axle] * rc[axle] + 2.0 * mu_wheel * d.unsprung_height_m) * ay_l)
@@ -620,6 +650,11 @@ impl Vehicle {
             let base_r = d.static_load_n[right] * cos_grade + 0.5 * (downforce_axle[axle] + long);
             fz[left] = (base_l - lateral).max(0.0);
             fz[right] = (base_r + lateral).max(0.0);
+            // The tires' deflection under the load transfer (not the downforce or the
+            // grade's share: the body has no heave) is travel the suspension does not take.
+            let still = 0.5 * (downforce_axle[axle] + long);
+            deflection_load_n[left] = fz[left] - base_l + still;
+            deflection_load_n[right] = fz[right] - base_r + still;
         }
 
         // Tires.
@@ -641,11 +676,19 @@ impl Vehicle {
         for i in 0..4 {
             let tire = &self.tires[i];
             let (xi, yi) = d.position_m[i];
-            // Roll steer adds to the commanded angle (no cost when it is zero).
-            let (steer, (sin_d, cos_d)) = if d.roll_steer[i] == 0.0 {
+            // Bump travel: the body's roll and pitch at the wheel less the tire's deflection
+            // (resolved only when some kinematics needs it).
+            let bump_m = if d.travel_kinematics {
+                -yi * s.roll_rad + xi * s.pitch_rad
+                    - deflection_load_n[i] * d.tire_compliance_m_per_n[i]
+            } else {
+                0.0
+            };
+            // Roll and bump steer add to the commanded angle (no cost when they are zero).
+            let (steer, (sin_d, cos_d)) = if !d.steer_kinematics {
                 (cmd.steer_rad[i], cmd.steer_sin_cos[i])
             } else {
-                let a = cmd.steer_rad[i] + d.roll_steer[i] * s.roll_rad;
+                let a = cmd.steer_rad[i] + d.roll_steer[i] * s.roll_rad + d.bump_steer[i] * bump_m;
                 (a, a.sin_cos())
             };
             let vbx = s.vx_mps - s.yaw_rate_radps * yi;
@@ -670,7 +713,9 @@ impl Vehicle {
                 fz_n: fz[i],
                 kappa,
                 alpha_rad: alpha,
-                gamma_rad: d.camber_rad[i] + d.camber_per_roll[i] * s.roll_rad,
+                gamma_rad: d.camber_rad[i]
+                    + d.camber_per_roll[i] * s.roll_rad
+                    + (d.camber_per_bump[i] + d.camber_per_bump2[i] * bump_m) * bump_m,
                 vx_mps: vcx,
                 mu,
             };
@@ -693,9 +738,20 @@ impl Vehicle {
             // otherwise relax faster than the step can follow.
             *used_lengths = match lengths {
                 Some(l) => *l,
-                None => self.tires.relaxation_lengths(&std::array::from_fn(|i| {
-                    fz[i].max(0.25 * d.static_load_n[i])
-                })),
+                None => {
+                    let loads = std::array::from_fn(|i| fz[i].max(0.25 * d.static_load_n[i]));
+                    let mut l = self.tires.relaxation_lengths(&loads);
+                    // The suspension's lateral compliance in series with the carcass adds
+                    // `C_alpha c` to the lateral relaxation length (params doc).
+                    for (i, li) in l.iter_mut().enumerate() {
+                        let c = d.lateral_compliance_m_per_n[i];
+                        if c != 0.0 {
+                            let k = self.tires[i].slip_stiffness(loads[i]).cornering_n_per_rad;
+                            li.lateral_m += c * k.abs();
+                        }
+                    }
+                    l
+                }
             };
             let tan_alpha = std::array::from_fn(|i| s.tire_slip[i].tan_alpha);
             self.tires.evaluate_at_slip_tangents(
@@ -706,6 +762,26 @@ impl Vehicle {
             );
         } else {
             all_forces = self.tires.evaluate(&inputs, SlipMode::Combined);
+        }
+        // Compliance steer: the force of the slip state turns the wheel, which changes the
+        // slip velocities that drive the state (no algebraic loop: the force does not depend
+        // on the angle within the evaluation).
+        if d.force_steer {
+            for i in 0..4 {
+                let k = d.compliance_steer[i];
+                if k == 0.0 {
+                    continue;
+                }
+                let w = &mut kin[i];
+                let (xi, yi) = d.position_m[i];
+                w.steer_rad += k * all_forces[i].fy_n;
+                (w.sin_d, w.cos_d) = w.steer_rad.sin_cos();
+                let vbx = s.vx_mps - s.yaw_rate_radps * yi;
+                let vby = s.vy_mps + s.yaw_rate_radps * xi;
+                w.vcx = vbx * w.cos_d + vby * w.sin_d;
+                w.vcy = -vbx * w.sin_d + vby * w.cos_d;
+                w.vsx = w.vcx - w.omega * w.re;
+            }
         }
         for i in 0..4 {
             let (xi, yi) = d.position_m[i];
@@ -1003,6 +1079,18 @@ fn derive(p: &VehicleParams, front: &Tire, rear: &Tire) -> Derived {
     let pitch_arm = sprung_height - s.pitch_centre_height_m;
     let driven = p.powertrain.driven.wheels();
     let w = &p.wheels;
+    let travel_kinematics = [
+        s.camber_per_bump_front_rad_per_m,
+        s.camber_per_bump_rear_rad_per_m,
+        s.camber_per_bump2_front_rad_per_m2,
+        s.camber_per_bump2_rear_rad_per_m2,
+        s.bump_steer_front_rad_per_m,
+        s.bump_steer_rear_rad_per_m,
+    ]
+    .iter()
+    .any(|&v| v != 0.0);
+    let force_steer =
+        s.compliance_steer_front_rad_per_n != 0.0 || s.compliance_steer_rear_rad_per_n != 0.0;
     Derived {
         lf_m: lf,
         position_m: [
@@ -1049,9 +1137,47 @@ fn derive(p: &VehicleParams, front: &Tire, rear: &Tire) -> Derived {
             p.suspension.roll_steer_rear,
             p.suspension.roll_steer_rear,
         ],
+        camber_per_bump: sided(
+            s.camber_per_bump_front_rad_per_m,
+            s.camber_per_bump_rear_rad_per_m,
+        ),
+        camber_per_bump2: sided(
+            s.camber_per_bump2_front_rad_per_m2,
+            s.camber_per_bump2_rear_rad_per_m2,
+        ),
+        bump_steer: sided(s.bump_steer_front_rad_per_m, s.bump_steer_rear_rad_per_m),
+        compliance_steer: per_axle(
+            s.compliance_steer_front_rad_per_n,
+            s.compliance_steer_rear_rad_per_n,
+        ),
+        lateral_compliance_m_per_n: per_axle(
+            s.lateral_compliance_front_m_per_n,
+            s.lateral_compliance_rear_m_per_n,
+        ),
+        tire_compliance_m_per_n: {
+            let c = |t: &Tire| 1.0 / t.vertical_stiffness_n_per_m();
+            [c(front), c(front), c(rear), c(rear)]
+        },
+        travel_kinematics,
+        steer_kinematics: travel_kinematics
+            || force_steer
+            || s.roll_steer_front != 0.0
+            || s.roll_steer_rear != 0.0,
+        force_steer,
         rolling_resistance_fallback: [0.0; 4],
         low_speed_damping_ns_per_m: [(0.0, 0.0); 4],
     }
+}
+
+/// A front and a rear value on the four wheels (FL, FR, RL, RR).
+fn per_axle(front: f64, rear: f64) -> [f64; 4] {
+    [front, front, rear, rear]
+}
+
+/// A front and a rear value given top-outward or toe-in (the same on both sides of the car)
+/// as ISO rotations about +x or +z of each wheel: the left wheel's is the opposite.
+fn sided(front: f64, rear: f64) -> [f64; 4] {
+    [-front, front, -rear, rear]
 }
 
 #[cfg(test)]

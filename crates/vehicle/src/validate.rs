@@ -19,6 +19,16 @@ const MAX_STATIC_CAMBER_RAD: f64 = 0.2;
 const MAX_CAMBER_PER_ROLL: f64 = 1.5;
 /// Largest accepted roll steer, rad/rad (cars: up to about 0.3).
 const MAX_ROLL_STEER: f64 = 1.0;
+/// Largest accepted camber change per bump travel, rad/m (cars: up to about 1).
+const MAX_CAMBER_PER_BUMP: f64 = 3.0;
+/// Largest accepted quadratic camber change, rad/m^2.
+const MAX_CAMBER_PER_BUMP2: f64 = 50.0;
+/// Largest accepted bump steer, rad/m of toe (cars: within about 0.1).
+const MAX_BUMP_STEER: f64 = 1.0;
+/// Largest accepted compliance steer, rad/N (about 11 deg/kN; cars: below 0.5 deg/kN).
+const MAX_COMPLIANCE_STEER: f64 = 2e-4;
+/// Largest accepted lateral compliance, m/N (1 mm per newton; cars: about 1e-5).
+const MAX_LATERAL_COMPLIANCE: f64 = 1e-3;
 /// Largest accepted rolling resistance coefficient, dimensionless.
 const MAX_ROLLING_RESISTANCE: f64 = 0.1;
 
@@ -152,6 +162,103 @@ pub(crate) fn validate(p: &VehicleParams, file: &str) -> Result<(), VehicleError
                 )
             },
         )?;
+    }
+
+    let symmetric = [
+        (
+            "suspension.camber_per_bump_front_rad_per_m",
+            s.camber_per_bump_front_rad_per_m,
+            MAX_CAMBER_PER_BUMP,
+            "rad of camber per m of bump",
+        ),
+        (
+            "suspension.camber_per_bump_rear_rad_per_m",
+            s.camber_per_bump_rear_rad_per_m,
+            MAX_CAMBER_PER_BUMP,
+            "rad of camber per m of bump",
+        ),
+        (
+            "suspension.camber_per_bump2_front_rad_per_m2",
+            s.camber_per_bump2_front_rad_per_m2,
+            MAX_CAMBER_PER_BUMP2,
+            "rad of camber per m^2 of bump",
+        ),
+        (
+            "suspension.camber_per_bump2_rear_rad_per_m2",
+            s.camber_per_bump2_rear_rad_per_m2,
+            MAX_CAMBER_PER_BUMP2,
+            "rad of camber per m^2 of bump",
+        ),
+        (
+            "suspension.bump_steer_front_rad_per_m",
+            s.bump_steer_front_rad_per_m,
+            MAX_BUMP_STEER,
+            "rad of toe-in per m of bump",
+        ),
+        (
+            "suspension.bump_steer_rear_rad_per_m",
+            s.bump_steer_rear_rad_per_m,
+            MAX_BUMP_STEER,
+            "rad of toe-in per m of bump",
+        ),
+        (
+            "suspension.compliance_steer_front_rad_per_n",
+            s.compliance_steer_front_rad_per_n,
+            MAX_COMPLIANCE_STEER,
+            "rad of road-wheel angle per N of lateral force",
+        ),
+        (
+            "suspension.compliance_steer_rear_rad_per_n",
+            s.compliance_steer_rear_rad_per_n,
+            MAX_COMPLIANCE_STEER,
+            "rad of road-wheel angle per N of lateral force",
+        ),
+    ];
+    for (key, v, max, unit) in symmetric {
+        c.rule(key, v, (-max..=max).contains(&v), || {
+            format!("must be in [-{max}, {max}] {unit}")
+        })?;
+    }
+    for (key, v) in [
+        (
+            "suspension.lateral_compliance_front_m_per_n",
+            s.lateral_compliance_front_m_per_n,
+        ),
+        (
+            "suspension.lateral_compliance_rear_m_per_n",
+            s.lateral_compliance_rear_m_per_n,
+        ),
+    ] {
+        c.rule(key, v, (0.0..=MAX_LATERAL_COMPLIANCE).contains(&v), || {
+            format!("must be in [0, {MAX_LATERAL_COMPLIANCE}] m/N")
+        })?;
+    }
+    // Compliance acts through the tires' slip states (params doc).
+    if p.tires.slip_dynamics != crate::params::SlipDynamicsParam::Relaxation {
+        for (key, v) in [
+            (
+                "suspension.compliance_steer_front_rad_per_n",
+                s.compliance_steer_front_rad_per_n,
+            ),
+            (
+                "suspension.compliance_steer_rear_rad_per_n",
+                s.compliance_steer_rear_rad_per_n,
+            ),
+            (
+                "suspension.lateral_compliance_front_m_per_n",
+                s.lateral_compliance_front_m_per_n,
+            ),
+            (
+                "suspension.lateral_compliance_rear_m_per_n",
+                s.lateral_compliance_rear_m_per_n,
+            ),
+        ] {
+            c.rule(key, v, v == 0.0, || {
+                "must be 0 with tires.slip_dynamics = \"steady_state\" (compliance acts \
+                 through the tires' slip states: use \"relaxation\")"
+                    .to_string()
+            })?;
+        }
     }
 
     let w = &p.wheels;

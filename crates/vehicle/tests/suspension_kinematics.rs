@@ -1,3 +1,5 @@
+//! Suspension kinematics and compliance against closed forms and each other.
+//!
 //! Roll steer (`suspension.roll_steer_front` / `_rear`): a steer `eps phi` per axle, so at a
 //! fixed road-wheel angle the steady yaw rate of the single-track model scales by
 //! `(delta + eps_f phi - eps_r phi) / delta` (front and rear steer enter as their difference).
@@ -245,4 +247,227 @@ fn a_camber_gain_out_of_range_is_refused_naming_the_key() {
     );
     let e = refusal(&text.replace("= 2.5", "= nan"));
     assert!(e.contains("suspension.camber_per_roll_front"), "{e}");
+}
+
+/// The sedan with suspension coefficients set by `set`.
+fn with(set: impl FnOnce(&mut yawlab_vehicle::SuspensionParams)) -> Vehicle {
+    let (mut p, f, r) = load_vehicle_parts("sedan").unwrap();
+    set(&mut p.suspension);
+    Vehicle::new(p, f, r).unwrap()
+}
+
+/// A steady state's front-axle travel per radian of roll (the outer wheel's bump): the body
+/// at half the track less the tire's deflection under the load transfer, `t / 2 - dFz /
+/// (k_z phi)`, from the wheels' loads in the outputs.
+fn front_travel_per_roll(car: &Vehicle, s: &VehicleState, delta: f64) -> f64 {
+    let out = car.outputs(s, &steering(car, delta), &Road::uniform(1.0));
+    let transfer = 0.5 * (out.wheels.fz_n[1] - out.wheels.fz_n[0]);
+    let k_z = car.tire(0).vertical_stiffness_n_per_m();
+    0.5 * car.params().geometry.track_front_m - transfer / (k_z * s.roll_rad)
+}
+
+fn steering(car: &Vehicle, delta: f64) -> VehicleInput {
+    VehicleInput {
+        steering_wheel_angle_rad: delta * car.params().steering.ratio,
+        ..VehicleInput::default()
+    }
+}
+
+/// Camber from bump travel is the camber from roll its travel gives: a front `D` (rad/m, top
+/// outward per bump) in steady cornering is `camber_per_roll_front = D (t / 2 - dFz / (k_z
+/// phi))` with the tire's deflection taken out (the outer wheel rises, the inner falls: the
+/// same ISO camber on both), and negative camber in bump tilts the outer front wheel into
+/// the turn: more front grip, more yaw rate.
+#[test]
+fn bump_camber_is_the_roll_camber_of_the_travel_it_sees() {
+    let (v, delta, d_f) = (22.0, 0.02, -0.4);
+    let s0 = corner(&with(|_| {}), v, delta);
+    let bump = with(|s| s.camber_per_bump_front_rad_per_m = d_f);
+    let s_bump = corner(&bump, v, delta);
+    let per_roll = front_travel_per_roll(&bump, &s_bump, delta);
+    // The tire's share is real but small (its vertical rate is ~10 times the roll's).
+    assert!(per_roll > 0.4 && per_roll < 0.5 * 1.58, "{per_roll}");
+    let equivalent = d_f * per_roll;
+    let s_roll = corner(&with(|s| s.camber_per_roll_front = equivalent), v, delta);
+    let (change, equivalent_change) = (
+        s_bump.yaw_rate_radps - s0.yaw_rate_radps,
+        s_roll.yaw_rate_radps - s0.yaw_rate_radps,
+    );
+    eprintln!(
+        "bump camber {d_f} rad/m (= {equivalent:.4} rad/rad of roll): {:+.3} %, as roll \
+         camber {:+.3} %",
+        100.0 * change / s0.yaw_rate_radps,
+        100.0 * equivalent_change / s0.yaw_rate_radps
+    );
+    assert!(change > 0.005 * s0.yaw_rate_radps, "{change}");
+    // The same car but for the pitch's travel, which is opposite on the two sides of an axle
+    // and cancels in its camber thrust to first order.
+    assert!(
+        (change / equivalent_change - 1.0).abs() < 0.01,
+        "{change} against {equivalent_change} rad/s"
+    );
+}
+
+/// Bump steer likewise is the roll steer of its travel: toe-in in bump at the front steers
+/// the axle into the turn (the outer wheel rises toe-in, the inner falls toe-out), so `h`
+/// rad/m is a roll steer `h (t / 2 - dFz / (k_z phi))`, and oversteer.
+#[test]
+fn bump_steer_is_the_roll_steer_of_the_travel_it_sees() {
+    let (v, delta, h) = (22.0, 0.02, 0.1);
+    let s0 = corner(&with(|_| {}), v, delta);
+    let bump = with(|s| s.bump_steer_front_rad_per_m = h);
+    let s_bump = corner(&bump, v, delta);
+    let equivalent = h * front_travel_per_roll(&bump, &s_bump, delta);
+    let s_roll = corner(&with(|s| s.roll_steer_front = equivalent), v, delta);
+    let (change, equivalent_change) = (
+        s_bump.yaw_rate_radps - s0.yaw_rate_radps,
+        s_roll.yaw_rate_radps - s0.yaw_rate_radps,
+    );
+    let predicted = delta + equivalent * s_bump.roll_rad;
+    eprintln!(
+        "bump steer {h} rad/m (= {equivalent:.4} rad/rad of roll): {:+.3} %, as roll steer \
+         {:+.3} %, single-track model {:+.3} %",
+        100.0 * change / s0.yaw_rate_radps,
+        100.0 * equivalent_change / s0.yaw_rate_radps,
+        100.0 * (predicted / delta - 1.0)
+    );
+    assert!(change > 0.005 * s0.yaw_rate_radps, "{change}");
+    assert!(
+        (change / equivalent_change - 1.0).abs() < 0.01,
+        "{change} against {equivalent_change} rad/s"
+    );
+    // The wheels' reported angles: the outer (right) wheel in bump, toe-in: positive.
+    let out = bump.outputs(&s_bump, &steering(&bump, delta), &Road::uniform(1.0));
+    let no_kinematics = with(|_| {}).outputs(&s_bump, &steering(&bump, delta), &Road::uniform(1.0));
+    let toe = out.wheels.steer_angle_rad[1] - no_kinematics.wheels.steer_angle_rad[1];
+    assert!(
+        toe > 0.0 && (toe / (equivalent * s_bump.roll_rad) - 1.0).abs() < 0.05,
+        "{toe}"
+    );
+}
+
+/// Compliance steer: each wheel turns by `k Fy` with its own force, which the reported
+/// angles show exactly, and the steady yaw rate changes as the single-track model says with
+/// the axles' mean compliance steer `k (Fy_l + Fy_r) / 2` added to their angles. Front
+/// understeer (`k < 0`) lowers the yaw rate, rear compliance toward the force (`k > 0`)
+/// lowers it too.
+#[test]
+fn compliance_steer_turns_each_wheel_by_its_force_and_changes_the_yaw_rate_as_predicted() {
+    let (v, delta) = (22.0, 0.02);
+    let s0 = corner(&with(|_| {}), v, delta);
+    for (kf, kr) in [(-3e-6, 0.0), (0.0, 3e-6)] {
+        let car = with(|s| {
+            s.compliance_steer_front_rad_per_n = kf;
+            s.compliance_steer_rear_rad_per_n = kr;
+        });
+        let s = corner(&car, v, delta);
+        let out = car.outputs(&s, &steering(&car, delta), &Road::uniform(1.0));
+        let plain = with(|_| {}).outputs(&s, &steering(&car, delta), &Road::uniform(1.0));
+        let w = &out.wheels;
+        for i in 0..4 {
+            let k = if i < 2 { kf } else { kr };
+            let expected = plain.wheels.steer_angle_rad[i] + k * w.fy_n[i];
+            assert!(
+                (w.steer_angle_rad[i] - expected).abs() < 1e-12,
+                "wheel {i}: {} against {expected}",
+                w.steer_angle_rad[i]
+            );
+        }
+        let front = kf * 0.5 * (w.fy_n[0] + w.fy_n[1]);
+        let rear = kr * 0.5 * (w.fy_n[2] + w.fy_n[3]);
+        let predicted_change = s0.yaw_rate_radps * (front - rear) / delta;
+        let change = s.yaw_rate_radps - s0.yaw_rate_radps;
+        eprintln!(
+            "compliance steer {kf:e}/{kr:e} rad/N: {:+.2} %, predicted {:+.2} %",
+            100.0 * change / s0.yaw_rate_radps,
+            100.0 * predicted_change / s0.yaw_rate_radps
+        );
+        assert!(change < -0.01 * s0.yaw_rate_radps, "{change}");
+        assert!(
+            (change / predicted_change - 1.0).abs() < 0.07,
+            "change {change} rad/s, the model's {predicted_change} rad/s"
+        );
+    }
+}
+
+/// Lateral compliance leaves the steady state as it is and slows the tires' force build-up
+/// by the relaxation length it adds, `C_alpha c`: a few milliseconds after a steer step
+/// (before the body has moved) the front tire's force is the first-order lag's `1 -
+/// exp(-v t / sigma)` of its target, so the two cars' forces stand in the ratio of those
+/// with `sigma` and `sigma + C_alpha c`.
+#[test]
+fn lateral_compliance_lengthens_the_tire_lag_by_the_relaxation_length_it_adds() {
+    let (v, delta, c) = (22.0, 0.02, 1e-5);
+    let plain = with(|_| {});
+    let compliant = with(|s| {
+        s.lateral_compliance_front_m_per_n = c;
+        s.lateral_compliance_rear_m_per_n = c;
+    });
+    let steps = 3;
+    let force_after = |car: &Vehicle| {
+        let road = Road::uniform(1.0);
+        let mut s = car.initial_state(v, 0.0, 0.0, 0.0);
+        let input = steering(car, delta);
+        // From the force at the start (the tire's offsets give one at zero slip).
+        let start = car.outputs(&s, &input, &road).wheels.fy_n[0];
+        for _ in 0..steps {
+            car.step(&mut s, &input, &road, 1e-3);
+        }
+        car.outputs(&s, &input, &road).wheels.fy_n[0] - start
+    };
+    let fz = plain.static_loads_n()[0];
+    let sigma = plain.tire(0).relaxation_lengths(fz).lateral_m;
+    let added = c * plain.tire(0).slip_stiffness(fz).cornering_n_per_rad.abs();
+    let t = steps as f64 * 1e-3;
+    let lag = |length: f64| 1.0 - (-v * t / length).exp();
+    let predicted = lag(sigma) / lag(sigma + added);
+    let ratio = force_after(&plain) / force_after(&compliant);
+    eprintln!(
+        "front force after {t} s, plain over compliant ({c:e} m/N, {added:.3} m added to \
+         {sigma:.3} m): {ratio:.4}, first-order lag {predicted:.4}"
+    );
+    assert!(
+        (ratio / predicted - 1.0).abs() < 0.03,
+        "{ratio} against {predicted}"
+    );
+    let (s0, s1) = (corner(&plain, v, delta), corner(&compliant, v, delta));
+    assert!(
+        ((s1.yaw_rate_radps - s0.yaw_rate_radps) / s0.yaw_rate_radps).abs() < 1e-6,
+        "{} against {}",
+        s1.yaw_rate_radps,
+        s0.yaw_rate_radps
+    );
+}
+
+#[test]
+fn travel_and_compliance_coefficients_are_validated_by_key() {
+    for (key, bad, shown) in [
+        ("camber_per_bump_front_rad_per_m", "4.0", "= 4:"),
+        ("camber_per_bump2_rear_rad_per_m2", "-60.0", "= -60:"),
+        ("bump_steer_rear_rad_per_m", "nan", "= NaN:"),
+        ("compliance_steer_front_rad_per_n", "0.001", "= 0.001:"),
+        ("lateral_compliance_rear_m_per_n", "-1e-6", "= -0.000001:"),
+    ] {
+        let text = yawlab_vehicle::preset_toml("sedan")
+            .unwrap()
+            .replace("[suspension]\n", &format!("[suspension]\n{key} = {bad}\n"));
+        let e = refusal(&text);
+        assert!(e.contains(&format!("suspension.{key} {shown}")), "{e}");
+    }
+    // Compliance needs the tires' slip states.
+    let text = yawlab_vehicle::preset_toml("sedan")
+        .unwrap()
+        .replace(
+            "[suspension]\n",
+            "[suspension]\ncompliance_steer_front_rad_per_n = -2e-6\n",
+        )
+        .replace(
+            "slip_dynamics = \"relaxation\"",
+            "slip_dynamics = \"steady_state\"",
+        );
+    let e = refusal(&text);
+    assert!(
+        e.contains("suspension.compliance_steer_front_rad_per_n") && e.contains("relaxation"),
+        "{e}"
+    );
 }
