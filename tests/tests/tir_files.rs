@@ -9,8 +9,8 @@ fn every_shipped_file_loads_and_gives_plausible_forces() {
     let files = shipped_tir_files();
     assert_eq!(
         files.len(),
-        10,
-        "data/tir holds the ten files of SOURCES.md"
+        11,
+        "data/tir holds the eleven files of SOURCES.md"
     );
     let sources = std::fs::read_to_string(repo_root().join("data/tir/SOURCES.md")).unwrap();
     for path in files {

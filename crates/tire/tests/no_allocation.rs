@@ -43,7 +43,7 @@ fn evaluation_does_not_allocate() {
         .filter(|p| p.extension().is_some_and(|x| x == "tir"))
         .map(|p| Tire::from_file(p).unwrap())
         .collect();
-    assert_eq!(tires.len(), 10);
+    assert_eq!(tires.len(), 11);
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     COUNTING.with(|c| c.set(true));
     let mut sum = 0.0;

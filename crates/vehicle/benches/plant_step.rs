@@ -84,6 +84,46 @@ fn bench(c: &mut Criterion) {
             black_box(s)
         })
     });
+    // The sedan with every suspension kinematics and compliance term on (camber from roll
+    // and travel, roll, bump and compliance steer, lateral compliance), and with all of them
+    // zero: what the kinematics cost, and that zero costs nothing.
+    for (label, on) in [
+        (
+            "one 1 ms step, sedan, no kinematics, steady cornering",
+            false,
+        ),
+        (
+            "one 1 ms step, sedan, every kinematics term, steady cornering",
+            true,
+        ),
+    ] {
+        let (mut p, f, r) = yawlab_vehicle::load_vehicle_parts("sedan").unwrap();
+        let s = &mut p.suspension;
+        let k = if on { 1.0 } else { 0.0 };
+        s.camber_per_roll_front = 0.7 * k;
+        s.camber_per_roll_rear = 0.5 * k;
+        s.camber_per_bump_front_rad_per_m = -0.4 * k;
+        s.camber_per_bump_rear_rad_per_m = -0.6 * k;
+        s.camber_per_bump2_front_rad_per_m2 = 1.0 * k;
+        s.camber_per_bump2_rear_rad_per_m2 = 1.0 * k;
+        s.roll_steer_front = -0.05 * k;
+        s.roll_steer_rear = 0.05 * k;
+        s.bump_steer_front_rad_per_m = -0.02 * k;
+        s.bump_steer_rear_rad_per_m = 0.02 * k;
+        s.compliance_steer_front_rad_per_n = -2e-6 * k;
+        s.compliance_steer_rear_rad_per_n = 1e-6 * k;
+        s.lateral_compliance_front_m_per_n = 5e-6 * k;
+        s.lateral_compliance_rear_m_per_n = 5e-6 * k;
+        let car = Vehicle::new(p, f, r).unwrap();
+        let (state, input) = steady_cornering(&car, &road);
+        group.bench_function(label, |b| {
+            b.iter(|| {
+                let mut s = black_box(state);
+                car.step(&mut s, black_box(&input), &road, DEFAULT_STEP_S);
+                black_box(s)
+            })
+        });
+    }
     // The seed car (PAC89 tires, rear drive) in the same steady cornering.
     let seed = load_vehicle("seed_car").unwrap();
     let seed_input = VehicleInput {

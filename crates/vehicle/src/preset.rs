@@ -1,6 +1,6 @@
 //! Vehicle parameter files (TOML) and the shipped presets.
 //!
-//! A vehicle is named either by a preset (`seed_car`, `sedan`, `ev_awd`) or by the path of a
+//! A vehicle is named either by a preset (`seed_car`, `sedan`, `ev_awd`, `bmw_320i`) or by the path of a
 //! `.toml` file in the schema of [`VehicleParams`]. The tire files it names in `tires.front`
 //! / `tires.rear` are looked for, in this order:
 //!
@@ -26,10 +26,11 @@ const PRESETS: &[(&str, &str)] = &[
     ("seed_car", include_str!("../presets/seed_car.toml")),
     ("sedan", include_str!("../presets/sedan.toml")),
     ("ev_awd", include_str!("../presets/ev_awd.toml")),
+    ("bmw_320i", include_str!("../presets/bmw_320i.toml")),
 ];
 
 /// The preset names, in the order of [`PRESETS`] (a unit test keeps the two in step).
-const PRESET_NAMES: &[&str] = &["seed_car", "sedan", "ev_awd"];
+const PRESET_NAMES: &[&str] = &["seed_car", "sedan", "ev_awd", "bmw_320i"];
 
 /// Embeds the shipped tire files of `data/tir/` by file name.
 macro_rules! shipped_tires {
@@ -51,11 +52,12 @@ const SHIPPED_TIRES: &[(&str, &str)] = shipped_tires![
     "MagicFormula62_Paramerters.tir",
     "PacejkaBook_Defaults.tir",
     "Sedan_Pac02Tire.tir",
+    "bmw_320i_commonroad.tir",
     "mf_185_80R14.tir",
     "seed_car_pac89.tir",
 ];
 
-/// Names of the shipped vehicle presets (`seed_car`, `sedan`, `ev_awd`), usable with
+/// Names of the shipped vehicle presets (`seed_car`, `sedan`, `ev_awd`, `bmw_320i`), usable with
 /// [`load_vehicle`].
 pub fn preset_names() -> &'static [&'static str] {
     PRESET_NAMES

@@ -97,8 +97,12 @@ fn understeer_gradient_formula() {
     for (name, st) in models() {
         let l = st.lf_m + st.lr_m;
         let u = st.mass_kg / l * (st.lr_m / st.cf_n_per_rad - st.lf_m / st.cr_n_per_rad);
+        // Relative to the terms that cancel (the bmw_320i's tire has a cornering stiffness
+        // proportional to load: its U is nearly zero).
+        let scale = st.mass_kg / l * (st.lr_m / st.cf_n_per_rad + st.lf_m / st.cr_n_per_rad);
+        let close = |a: f64, b: f64, tol: f64| (a - b).abs() <= tol * scale;
         assert!(
-            rel_close(st.understeer_gradient_rad_per_mps2(), u, 1e-14),
+            close(st.understeer_gradient_rad_per_mps2(), u, 1e-14),
             "{name}"
         );
         assert!(rel_close(st.wheelbase_m(), l, 1e-15), "{name}");
@@ -107,7 +111,7 @@ fn understeer_gradient_formula() {
         let wr = st.mass_kg * st.lf_m / l;
         let u2 = wf / st.cf_n_per_rad - wr / st.cr_n_per_rad;
         assert!(
-            rel_close(st.understeer_gradient_rad_per_mps2(), u2, 1e-12),
+            close(st.understeer_gradient_rad_per_mps2(), u2, 1e-12),
             "{name}"
         );
     }

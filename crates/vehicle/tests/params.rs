@@ -106,7 +106,7 @@ fn invalid(result: Result<yawlab_vehicle::Vehicle, VehicleError>) -> (String, St
 
 #[test]
 fn preset_names_and_texts() {
-    assert_eq!(preset_names(), &["seed_car", "sedan", "ev_awd"]);
+    assert_eq!(preset_names(), &["seed_car", "sedan", "ev_awd", "bmw_320i"]);
     for name in preset_names() {
         assert!(preset_toml(name).is_some(), "{name}");
     }
@@ -606,7 +606,7 @@ fn user_file_finds_a_tire_next_to_it() {
 #[test]
 fn every_shipped_tire_file_resolves() {
     let names: Vec<&str> = shipped_tire_names().collect();
-    assert_eq!(names.len(), 10);
+    assert_eq!(names.len(), 11);
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/tir");
     for name in names {
         let text = shipped_tire_text(name).unwrap();
@@ -627,7 +627,7 @@ fn every_shipped_tire_file_resolves() {
         .filter_map(|e| e.ok())
         .filter(|e| e.path().extension().is_some_and(|x| x == "tir"))
         .count();
-    assert_eq!(on_disk, 10);
+    assert_eq!(on_disk, 11);
 }
 
 #[test]
@@ -635,7 +635,7 @@ fn unknown_preset_and_missing_file() {
     match load_vehicle("no_such_car") {
         Err(VehicleError::UnknownPreset { name, known }) => {
             assert_eq!(name, "no_such_car");
-            assert_eq!(known, "seed_car, sedan, ev_awd");
+            assert_eq!(known, "seed_car, sedan, ev_awd, bmw_320i");
         }
         other => panic!(
             "expected VehicleError::UnknownPreset, got {:?}",
