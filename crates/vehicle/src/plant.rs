@@ -688,8 +688,10 @@ impl Vehicle {
             let (steer, (sin_d, cos_d)) = if !d.steer_kinematics {
                 (cmd.steer_rad[i], cmd.steer_sin_cos[i])
             } else {
-                let a = cmd.steer_rad[i] + d.roll_steer[i] * s.roll_rad + d.bump_steer[i] * bump_m;
-                (a, a.sin_cos())
+                // A few mrad from the command: its sine and cosine by the series.
+                let extra = d.roll_steer[i] * s.roll_rad + d.bump_steer[i] * bump_m;
+                let a = cmd.steer_rad[i] + extra;
+                (a, sin_cos_near(cmd.steer_sin_cos[i], a, extra))
             };
             let vbx = s.vx_mps - s.yaw_rate_radps * yi;
             let vby = s.vy_mps + s.yaw_rate_radps * xi;
@@ -774,8 +776,9 @@ impl Vehicle {
                 }
                 let w = &mut kin[i];
                 let (xi, yi) = d.position_m[i];
-                w.steer_rad += k * all_forces[i].fy_n;
-                (w.sin_d, w.cos_d) = w.steer_rad.sin_cos();
+                let extra = k * all_forces[i].fy_n;
+                w.steer_rad += extra;
+                (w.sin_d, w.cos_d) = sin_cos_near((w.sin_d, w.cos_d), w.steer_rad, extra);
                 let vbx = s.vx_mps - s.yaw_rate_radps * yi;
                 let vby = s.vy_mps + s.yaw_rate_radps * xi;
                 w.vcx = vbx * w.cos_d + vby * w.sin_d;
@@ -986,17 +989,25 @@ impl YawAngle {
     /// `cos(yaw0 + d) = c0 cos d - s0 sin d`, `sin d` and `cos d` by their Taylor series.
     /// Within a few ulp of libm's, for a third of its cost.
     fn near(&self, yaw_rad: f64) -> (f64, f64) {
-        let d = yaw_rad - self.yaw_rad;
-        if d.is_nan() || d.abs() > Self::SERIES_LIMIT_RAD {
-            return yaw_rad.sin_cos();
-        }
-        let d2 = d * d;
-        let sin_d = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0)));
-        let cos_d = 1.0 - d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0)));
-        let (s0, c0) = self.sin_cos;
-        (s0 * cos_d + c0 * sin_d, c0 * cos_d - s0 * sin_d)
+        sin_cos_near(self.sin_cos, yaw_rad, yaw_rad - self.yaw_rad)
     }
 }
+
+/// Sine and cosine of `angle_rad`, which is `d` from an angle whose sine and cosine are
+/// `(s0, c0)` (exact: the caller knows the difference), by the angle-addition formulas with
+/// `sin d`, `cos d` by their Taylor series for `|d|` up to [`YawAngle::SERIES_LIMIT_RAD`]
+/// (within a few ulp of libm's), libm beyond.
+fn sin_cos_near((s0, c0): (f64, f64), angle_rad: f64, d: f64) -> (f64, f64) {
+    if d.is_nan() || d.abs() > YawAngle::SERIES_LIMIT_RAD {
+        return angle_rad.sin_cos();
+    }
+    let d2 = d * d;
+    let sin_d = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0)));
+    let cos_d = 1.0 - d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0)));
+    (s0 * cos_d + c0 * sin_d, c0 * cos_d - s0 * sin_d)
+}
+
+impl YawAngle {}
 
 impl VehicleState {
     /// The same state with one wheel's spin set to zero.
