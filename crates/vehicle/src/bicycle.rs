@@ -97,16 +97,30 @@ impl SingleTrack {
     }
 
     /// The single-track model of a built vehicle: its parameters, its front-left and
-    /// rear-left tires, at its static wheel loads (`Vehicle::static_loads_n`).
+    /// rear-left tires, at its static wheel loads (`Vehicle::static_loads_n`), with its
+    /// suspension kinematics and compliance folded into the axles' cornering stiffnesses:
+    /// `C / (1 - C lambda)` with `lambda` the axle's equivalent steer per newton of its force
+    /// ([`Vehicle::steady_kinematic_steer_rad_per_n`]; exact in steady cornering, the
+    /// understeer-gradient budget of Gillespie, *Fundamentals of Vehicle Dynamics*, 1992,
+    /// ch. 6: roll steer, camber thrust, lateral-force compliance steer). Without kinematics
+    /// it is [`SingleTrack::with_wheel_loads`]'s model, bit for bit.
     pub fn from_vehicle(vehicle: &Vehicle) -> Self {
         let loads = vehicle.static_loads_n();
-        Self::with_wheel_loads(
+        let mut st = Self::with_wheel_loads(
             vehicle.params(),
             vehicle.tire(0),
             vehicle.tire(2),
             0.5 * (loads[0] + loads[1]),
             0.5 * (loads[2] + loads[3]),
-        )
+        );
+        let [front, rear] = vehicle.steady_kinematic_steer_rad_per_n();
+        if front != 0.0 {
+            st.cf_n_per_rad /= 1.0 - st.cf_n_per_rad * front;
+        }
+        if rear != 0.0 {
+            st.cr_n_per_rad /= 1.0 - st.cr_n_per_rad * rear;
+        }
+        st
     }
 
     /// Wheelbase L = l_f + l_r, m.

@@ -270,6 +270,90 @@ impl Vehicle {
         c / (self.params.suspension.roll_stiffness_nm_per_rad - c * GRAVITY_MPS2)
     }
 
+    /// The suspension kinematics and compliance as an equivalent steer per newton of axle
+    /// lateral force, rad/N (front, rear; ISO signs: positive steers the axle toward its
+    /// force), exact in steady cornering at constant speed, where the roll is the roll
+    /// gradient times `a_y` and `a_y` is the axle's force over its share of the mass
+    /// (`m l_r / L` front, `m l_f / L` rear): compliance steer `k / 2` (each wheel carries half
+    /// the force), roll and bump steer `(eps + h tau) g_phi / m_a` and camber thrust
+    /// `-(C_gamma / C_alpha) (c_roll + D tau) g_phi / m_a`, with `tau` the wheel travel per
+    /// radian of roll (half the track less the tire's deflection under the load transfer) and
+    /// `C_gamma`, `C_alpha` the axle's camber and cornering stiffness at the static loads. An
+    /// axle of cornering stiffness `C` then acts as one of `C / (1 - C lambda)`
+    /// ([`crate::bicycle::SingleTrack::from_vehicle`]). Both 0 without kinematics.
+    pub fn steady_kinematic_steer_rad_per_n(&self) -> [f64; 2] {
+        let p = &self.params;
+        let d = &self.derived;
+        let s = &p.suspension;
+        let g_phi = self.roll_gradient_rad_per_mps2();
+        let l = p.geometry.wheelbase_m;
+        let lr = p.geometry.cg_to_rear_axle_m;
+        let axle_mass = [p.mass.mass_kg * lr / l, p.mass.mass_kg * (l - lr) / l];
+        let share = [
+            s.roll_stiffness_front_share,
+            1.0 - s.roll_stiffness_front_share,
+        ];
+        let rc = [s.roll_centre_height_front_m, s.roll_centre_height_rear_m];
+        let per_axle = |front: f64, rear: f64| [front, rear];
+        let compliance = per_axle(
+            s.compliance_steer_front_rad_per_n,
+            s.compliance_steer_rear_rad_per_n,
+        );
+        let roll_steer = per_axle(s.roll_steer_front, s.roll_steer_rear);
+        let bump_steer = per_axle(s.bump_steer_front_rad_per_m, s.bump_steer_rear_rad_per_m);
+        let camber_roll = per_axle(s.camber_per_roll_front, s.camber_per_roll_rear);
+        let camber_bump = per_axle(
+            s.camber_per_bump_front_rad_per_m,
+            s.camber_per_bump_rear_rad_per_m,
+        );
+        std::array::from_fn(|a| {
+            let track = 2.0 * d.half_track_m[a];
+            // The load transfer per radian of roll in steady cornering, N/rad.
+            let transfer = (share[a] * s.roll_stiffness_nm_per_rad
+                + (d.sprung_mass_axle_kg[a] * rc[a]
+                    + 2.0 * p.wheels.unsprung_mass_kg * d.unsprung_height_m)
+                    / g_phi)
+                / track;
+            let tau = 0.5 * track - transfer * d.tire_compliance_m_per_n[2 * a];
+            let steer = roll_steer[a] + bump_steer[a] * tau;
+            let camber = camber_roll[a] + camber_bump[a] * tau;
+            let camber_ratio = if camber == 0.0 {
+                0.0
+            } else {
+                self.axle_camber_over_cornering_stiffness(a)
+            };
+            // Camber thrust is a slip-angle shift (C_gamma / C_alpha) gamma: a steer of minus
+            // that.
+            0.5 * compliance[a] + (steer - camber_ratio * camber) * g_phi / axle_mass[a]
+        })
+    }
+
+    /// An axle's camber stiffness over its cornering stiffness at the static loads and
+    /// camber, zero slip (ISO: both negative, the ratio positive), rad/rad.
+    fn axle_camber_over_cornering_stiffness(&self, axle: usize) -> f64 {
+        let (mut c_gamma, mut c_alpha) = (0.0, 0.0);
+        let h = 1e-4;
+        for i in [2 * axle, 2 * axle + 1] {
+            let at = |alpha_rad: f64, dgamma: f64| {
+                self.tires[i]
+                    .evaluate(
+                        &TireInput {
+                            fz_n: self.derived.static_load_n[i],
+                            alpha_rad,
+                            gamma_rad: self.derived.camber_rad[i] + dgamma,
+                            vx_mps: 20.0,
+                            ..TireInput::default()
+                        },
+                        SlipMode::Combined,
+                    )
+                    .fy_n
+            };
+            c_gamma += (at(0.0, h) - at(0.0, -h)) / (2.0 * h);
+            c_alpha += (at(h, 0.0) - at(-h, 0.0)) / (2.0 * h);
+        }
+        c_gamma / c_alpha
+    }
+
     /// Steady-state pitch of the sprung mass per unit longitudinal deceleration,
     /// rad/(m/s^2): `m_s h_theta / (K_theta - m_s g h_theta)`, so the pitch is this times
     /// `-a_x` (positive: nose down when braking).

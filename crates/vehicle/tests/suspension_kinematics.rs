@@ -471,3 +471,65 @@ fn travel_and_compliance_coefficients_are_validated_by_key() {
         "{e}"
     );
 }
+
+/// The single-track model of a car with kinematics (`SingleTrack::from_vehicle`, the
+/// kinematics folded into the axles' cornering stiffnesses) predicts what they change in the
+/// plant's steady yaw rate: each term alone and all together, within 10 % of the change
+/// (measured at 22 m/s, 0.01 rad: compliance steer -17.37 % against the model's -18.15 %,
+/// roll steer -8.19 / -8.72, bump steer -4.33 / -4.63, roll camber -5.38 / -5.38, bump camber
+/// -3.42 / -3.17, all -23.32 / -24.08 %).
+#[test]
+fn the_single_track_model_carries_the_kinematics_into_the_steady_yaw_rate() {
+    use yawlab_vehicle::bicycle::SingleTrack;
+    // In the linear range (1.4 m/s^2), where the model's static cornering stiffnesses hold.
+    let (v, delta) = (22.0, 0.01);
+    let plain = with(|_| {});
+    let (r0, m0) = (
+        corner(&plain, v, delta).yaw_rate_radps,
+        SingleTrack::from_vehicle(&plain).steady_state_yaw_rate_radps(v, delta),
+    );
+    type Set = fn(&mut yawlab_vehicle::SuspensionParams);
+    let cases: [(&str, Set); 6] = [
+        ("compliance steer", |s| {
+            s.compliance_steer_front_rad_per_n = -2.5e-6;
+            s.compliance_steer_rear_rad_per_n = 1e-6;
+        }),
+        ("roll steer", |s| s.roll_steer_front = -0.08),
+        ("bump steer", |s| s.bump_steer_rear_rad_per_m = 0.06),
+        ("roll camber", |s| s.camber_per_roll_front = 0.8),
+        ("bump camber", |s| {
+            s.camber_per_roll_front = 1.0;
+            s.camber_per_roll_rear = 1.0;
+            s.camber_per_bump_front_rad_per_m = -0.25;
+            s.camber_per_bump_rear_rad_per_m = -0.64;
+        }),
+        ("all", |s| {
+            s.compliance_steer_front_rad_per_n = -2.5e-6;
+            s.compliance_steer_rear_rad_per_n = 1e-6;
+            s.bump_steer_front_rad_per_m = -0.05;
+            s.bump_steer_rear_rad_per_m = 0.03;
+            s.camber_per_roll_front = 1.0;
+            s.camber_per_roll_rear = 1.0;
+            s.camber_per_bump_front_rad_per_m = -0.25;
+            s.camber_per_bump_rear_rad_per_m = -0.64;
+            s.lateral_compliance_front_m_per_n = 5e-6;
+            s.lateral_compliance_rear_m_per_n = 5e-6;
+        }),
+    ];
+    for (name, set) in cases {
+        let car = with(set);
+        let r = corner(&car, v, delta).yaw_rate_radps;
+        let m = SingleTrack::from_vehicle(&car).steady_state_yaw_rate_radps(v, delta);
+        let (change, predicted) = (r / r0 - 1.0, m / m0 - 1.0);
+        eprintln!(
+            "{name}: plant {:+.2} %, single-track model {:+.2} %",
+            100.0 * change,
+            100.0 * predicted
+        );
+        assert!(change.abs() > 0.01, "{name}: {change}");
+        assert!(
+            (change / predicted - 1.0).abs() < 0.10,
+            "{name}: plant {change}, model {predicted}"
+        );
+    }
+}
