@@ -59,8 +59,14 @@ fn new_and_from_vehicle_agree() {
             1e-15
         ));
         assert_eq!(a.steering_ratio, params.steering.ratio);
-        assert!(rel_close(a.cf_n_per_rad, b.cf_n_per_rad, 1e-12), "{name}");
-        assert!(rel_close(a.cr_n_per_rad, b.cr_n_per_rad, 1e-12), "{name}");
+        // from_vehicle folds the kinematics in: C / (1 - C lambda) per axle, lambda = 0
+        // without them.
+        let vehicle = yawlab_vehicle::load_vehicle(name).unwrap();
+        let [lf, lr] = vehicle.steady_kinematic_steer_rad_per_n();
+        let cf = a.cf_n_per_rad / (1.0 - a.cf_n_per_rad * lf);
+        let cr = a.cr_n_per_rad / (1.0 - a.cr_n_per_rad * lr);
+        assert!(rel_close(cf, b.cf_n_per_rad, 1e-12), "{name}");
+        assert!(rel_close(cr, b.cr_n_per_rad, 1e-12), "{name}");
     }
 }
 
