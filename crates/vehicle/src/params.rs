@@ -163,6 +163,30 @@ pub struct SuspensionParams {
     pub lateral_compliance_rear_m_per_n: f64,
 }
 
+impl SuspensionParams {
+    /// The same suspension without kinematics or compliance: every camber, steer and
+    /// compliance coefficient zero (roll and pitch stiffness, damping and centres kept).
+    pub fn without_kinematics(&self) -> Self {
+        Self {
+            camber_per_roll_front: 0.0,
+            camber_per_roll_rear: 0.0,
+            roll_steer_front: 0.0,
+            roll_steer_rear: 0.0,
+            camber_per_bump_front_rad_per_m: 0.0,
+            camber_per_bump_rear_rad_per_m: 0.0,
+            camber_per_bump2_front_rad_per_m2: 0.0,
+            camber_per_bump2_rear_rad_per_m2: 0.0,
+            bump_steer_front_rad_per_m: 0.0,
+            bump_steer_rear_rad_per_m: 0.0,
+            compliance_steer_front_rad_per_n: 0.0,
+            compliance_steer_rear_rad_per_n: 0.0,
+            lateral_compliance_front_m_per_n: 0.0,
+            lateral_compliance_rear_m_per_n: 0.0,
+            ..self.clone()
+        }
+    }
+}
+
 /// Wheel spin inertia and unsprung masses.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

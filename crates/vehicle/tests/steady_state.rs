@@ -123,13 +123,17 @@ impl Linear {
         vx_mps: f64,
         with_trail: bool,
     ) -> Self {
-        let st = SingleTrack::with_wheel_loads(
+        let mut st = SingleTrack::with_wheel_loads(
             vehicle.params(),
             vehicle.tire(0),
             vehicle.tire(2),
             front_n,
             rear_n,
         );
+        // The suspension kinematics as SingleTrack::from_vehicle folds them in (none: as is).
+        let [kf, kr] = vehicle.steady_kinematic_steer_rad_per_n();
+        st.cf_n_per_rad /= 1.0 - st.cf_n_per_rad * kf;
+        st.cr_n_per_rad /= 1.0 - st.cr_n_per_rad * kr;
         let (nf, nr) = if with_trail {
             (
                 2.0 * aligning_stiffness(vehicle.tire(0), front_n, vx_mps),
@@ -243,6 +247,8 @@ fn clean(name: &str) -> Vehicle {
     p.suspension.roll_centre_height_rear_m = 0.0;
     p.wheels.unsprung_mass_kg = 1.0;
     p.aero.drag_area_m2 = 0.0;
+    // No suspension kinematics or compliance either.
+    p.suspension = p.suspension.without_kinematics();
     Vehicle::new(p, front, rear).unwrap()
 }
 
