@@ -64,6 +64,7 @@ fn axle_ratio(vehicle: &Vehicle, s: &VehicleState, axle: usize) -> f64 {
 
 fn vehicle(preset: &str, front: f64, rear: f64) -> Vehicle {
     let (mut p, f, r) = load_vehicle_parts(preset).unwrap();
+    p.suspension = p.suspension.without_kinematics();
     p.suspension.camber_per_roll_front = front;
     p.suspension.camber_per_roll_rear = rear;
     Vehicle::new(p, f, r).unwrap()
@@ -71,6 +72,7 @@ fn vehicle(preset: &str, front: f64, rear: f64) -> Vehicle {
 
 fn roll_steering(preset: &str, front: f64, rear: f64) -> Vehicle {
     let (mut p, f, r) = load_vehicle_parts(preset).unwrap();
+    p.suspension = p.suspension.without_kinematics();
     p.suspension.roll_steer_front = front;
     p.suspension.roll_steer_rear = rear;
     Vehicle::new(p, f, r).unwrap()
@@ -114,17 +116,17 @@ fn roll_camber_changes_the_steady_yaw_rate_as_the_single_track_model_says() {
     let (v, delta) = (22.0, 0.02);
     let base = vehicle("sedan", 0.0, 0.0);
     let s0 = corner(&base, v, delta);
-    // The presets' gains are zero: explicitly zero gains are the same car bit for bit.
-    let (p, _, _) = load_vehicle_parts("sedan").unwrap();
+    // Zero gains are free: the seed car (a preset without kinematics) and the same car with
+    // every coefficient set to zero explicitly corner bit for bit alike.
+    let seed = yawlab_vehicle::load_vehicle("seed_car").unwrap();
     assert_eq!(
-        (
-            p.suspension.camber_per_roll_front,
-            p.suspension.camber_per_roll_rear
-        ),
-        (0.0, 0.0)
+        seed.params().suspension,
+        seed.params().suspension.without_kinematics()
     );
-    let preset = yawlab_vehicle::load_vehicle("sedan").unwrap();
-    assert_eq!(corner(&preset, v, delta), s0);
+    assert_eq!(
+        corner(&seed, v, delta),
+        corner(&vehicle("seed_car", 0.0, 0.0), v, delta)
+    );
     assert!(
         s0.roll_rad > 0.005,
         "a left turn rolls the body right: {}",
@@ -210,9 +212,8 @@ fn roll_steer_changes_the_steady_yaw_rate_as_the_single_track_model_says() {
             "rear wheel angle {rear}"
         );
     }
-    let text = yawlab_vehicle::preset_toml("sedan")
-        .unwrap()
-        .replace("[suspension]\n", "[suspension]\nroll_steer_rear = -3.0\n");
+    let text =
+        kinematics_free_toml().replace("[suspension]\n", "[suspension]\nroll_steer_rear = -3.0\n");
     let e = refusal(&text);
     assert!(
         e.contains("suspension.roll_steer_rear") && e.contains("-3"),
@@ -220,7 +221,17 @@ fn roll_steer_changes_the_steady_yaw_rate_as_the_single_track_model_says() {
     );
 }
 
-/// Why a sedan with the TOML `text` is refused (reading or building it).
+/// A preset's TOML without any kinematics key (the seed car's: the tests add theirs).
+fn kinematics_free_toml() -> &'static str {
+    let text = yawlab_vehicle::preset_toml("seed_car").unwrap();
+    assert!(!text.lines().any(|l| l.starts_with("camber_per")
+        || l.starts_with("roll_steer")
+        || l.starts_with("bump_steer")
+        || l.contains("compliance_") && !l.starts_with('#')));
+    text
+}
+
+/// Why a car with the TOML `text` is refused (reading or building it).
 fn refusal(text: &str) -> String {
     match yawlab_vehicle::vehicle_params_from_toml(text, "car.toml") {
         Err(e) => e.to_string(),
@@ -236,7 +247,7 @@ fn refusal(text: &str) -> String {
 
 #[test]
 fn a_camber_gain_out_of_range_is_refused_naming_the_key() {
-    let text = yawlab_vehicle::preset_toml("sedan").unwrap().replace(
+    let text = kinematics_free_toml().replace(
         "[suspension]\n",
         "[suspension]\ncamber_per_roll_front = 2.5\n",
     );
@@ -249,9 +260,10 @@ fn a_camber_gain_out_of_range_is_refused_naming_the_key() {
     assert!(e.contains("suspension.camber_per_roll_front"), "{e}");
 }
 
-/// The sedan with suspension coefficients set by `set`.
+/// The sedan without kinematics, then with suspension coefficients set by `set`.
 fn with(set: impl FnOnce(&mut yawlab_vehicle::SuspensionParams)) -> Vehicle {
     let (mut p, f, r) = load_vehicle_parts("sedan").unwrap();
+    p.suspension = p.suspension.without_kinematics();
     set(&mut p.suspension);
     Vehicle::new(p, f, r).unwrap()
 }
@@ -448,15 +460,13 @@ fn travel_and_compliance_coefficients_are_validated_by_key() {
         ("compliance_steer_front_rad_per_n", "0.001", "= 0.001:"),
         ("lateral_compliance_rear_m_per_n", "-1e-6", "= -0.000001:"),
     ] {
-        let text = yawlab_vehicle::preset_toml("sedan")
-            .unwrap()
+        let text = kinematics_free_toml()
             .replace("[suspension]\n", &format!("[suspension]\n{key} = {bad}\n"));
         let e = refusal(&text);
         assert!(e.contains(&format!("suspension.{key} {shown}")), "{e}");
     }
     // Compliance needs the tires' slip states.
-    let text = yawlab_vehicle::preset_toml("sedan")
-        .unwrap()
+    let text = kinematics_free_toml()
         .replace(
             "[suspension]\n",
             "[suspension]\ncompliance_steer_front_rad_per_n = -2e-6\n",
