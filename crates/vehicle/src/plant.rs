@@ -734,11 +734,12 @@ impl Vehicle {
             let base_r = d.static_load_n[right] * cos_grade + 0.5 * (downforce_axle[axle] + long);
             fz[left] = (base_l - lateral).max(0.0);
             fz[right] = (base_r + lateral).max(0.0);
-            // The tires' deflection under the load transfer (not the downforce or the
-            // grade's share: the body has no heave) is travel the suspension does not take.
-            let still = 0.5 * (downforce_axle[axle] + long);
-            deflection_load_n[left] = fz[left] - base_l + still;
-            deflection_load_n[right] = fz[right] - base_r + still;
+            // The tires' deflection under the load transfer, lateral and longitudinal, is
+            // travel the suspension does not take (not under the downforce or the grade's
+            // share: the body has no heave, so those move no wheel).
+            let longitudinal_share = 0.5 * long;
+            deflection_load_n[left] = fz[left] - base_l + longitudinal_share;
+            deflection_load_n[right] = fz[right] - base_r + longitudinal_share;
         }
 
         // Tires.

@@ -543,3 +543,46 @@ fn the_single_track_model_carries_the_kinematics_into_the_steady_yaw_rate() {
         );
     }
 }
+
+/// The body has no heave: downforce loads the tires but moves no wheel, so camber from
+/// travel stays as it is on a straight road at speed (the tire forces are the same as
+/// without the coefficient), while a load transfer does move the wheels.
+#[test]
+fn downforce_moves_no_wheel_but_load_transfer_does() {
+    let car = |d: f64| {
+        let (mut p, f, r) = load_vehicle_parts("sedan").unwrap();
+        p.suspension = p.suspension.without_kinematics();
+        p.suspension.camber_per_bump_front_rad_per_m = d;
+        p.aero.downforce_area_m2 = 1.0;
+        // No drag, whose pitching moment would transfer load front to rear.
+        p.aero.drag_area_m2 = 0.0;
+        Vehicle::new(p, f, r).unwrap()
+    };
+    let (plain, bumped) = (car(0.0), car(-0.5));
+    let road = Road::uniform(1.0);
+    let straight = plain.initial_state(40.0, 0.0, 0.0, 0.0);
+    let input = VehicleInput::default();
+    let (a, b) = (
+        plain.outputs(&straight, &input, &road).wheels,
+        bumped.outputs(&straight, &input, &road).wheels,
+    );
+    assert!(
+        a.fz_n[0] > plain.static_loads_n()[0] + 100.0,
+        "{:?}",
+        a.fz_n
+    );
+    assert_eq!(a.fy_n, b.fy_n);
+    // Rolled (a load transfer): the camber from travel changes the front tires' force.
+    let mut rolled = straight;
+    rolled.roll_rad = 0.03;
+    let (a, b) = (
+        plain.outputs(&rolled, &input, &road).wheels,
+        bumped.outputs(&rolled, &input, &road).wheels,
+    );
+    assert!(
+        (a.fy_n[0] - b.fy_n[0]).abs() > 1.0,
+        "{} {}",
+        a.fy_n[0],
+        b.fy_n[0]
+    );
+}
