@@ -161,10 +161,13 @@ def test_ctrl_c_cancels_a_ray_grid(tmp_path):
         return proc.returncode, out, err, sent
 
     code, out, err, sent = interrupted_run()
-    if code != 130 and "grpc" in err and "interrupted" not in out:
+    for _ in range(3):
+        if not (code != 130 and "grpc" in err and "interrupted" not in out):
+            break
         # Ray's own driver sometimes aborts in its gRPC client when the SIGINT lands (a C++
-        # stack trace, exit 1; seen once in CI, in the gymnasium 1.2.2 venv): the grid still
-        # stopped and wrote nothing. Once more, to check the cancellation itself.
+        # stack trace, exit 1; seen in CI in both venvs, twice in a row once): the grid still
+        # stopped and wrote nothing. Again (up to three more times), to check the
+        # cancellation itself.
         assert not (tmp_path / "results.json").exists()
         code, out, err, sent = interrupted_run()
     assert code == 130, (code, out, err[-2000:])
