@@ -62,20 +62,26 @@ fn axle_ratio(vehicle: &Vehicle, s: &VehicleState, axle: usize) -> f64 {
     cg / ca
 }
 
-fn vehicle(preset: &str, front: f64, rear: f64) -> Vehicle {
+/// A preset without kinematics, then with suspension coefficients set by `set`.
+fn kinematic(preset: &str, set: impl FnOnce(&mut yawlab_vehicle::SuspensionParams)) -> Vehicle {
     let (mut p, f, r) = load_vehicle_parts(preset).unwrap();
     p.suspension = p.suspension.without_kinematics();
-    p.suspension.camber_per_roll_front = front;
-    p.suspension.camber_per_roll_rear = rear;
+    set(&mut p.suspension);
     Vehicle::new(p, f, r).unwrap()
 }
 
+fn vehicle(preset: &str, front: f64, rear: f64) -> Vehicle {
+    kinematic(preset, |s| {
+        s.camber_per_roll_front = front;
+        s.camber_per_roll_rear = rear;
+    })
+}
+
 fn roll_steering(preset: &str, front: f64, rear: f64) -> Vehicle {
-    let (mut p, f, r) = load_vehicle_parts(preset).unwrap();
-    p.suspension = p.suspension.without_kinematics();
-    p.suspension.roll_steer_front = front;
-    p.suspension.roll_steer_rear = rear;
-    Vehicle::new(p, f, r).unwrap()
+    kinematic(preset, |s| {
+        s.roll_steer_front = front;
+        s.roll_steer_rear = rear;
+    })
 }
 
 /// 6 s at 1 ms of cornering at `v` m/s, road-wheel angle `delta`, the speed held on the
@@ -262,10 +268,7 @@ fn a_camber_gain_out_of_range_is_refused_naming_the_key() {
 
 /// The sedan without kinematics, then with suspension coefficients set by `set`.
 fn with(set: impl FnOnce(&mut yawlab_vehicle::SuspensionParams)) -> Vehicle {
-    let (mut p, f, r) = load_vehicle_parts("sedan").unwrap();
-    p.suspension = p.suspension.without_kinematics();
-    set(&mut p.suspension);
-    Vehicle::new(p, f, r).unwrap()
+    kinematic("sedan", set)
 }
 
 /// A steady state's front-axle travel per radian of roll (the outer wheel's bump): the body
