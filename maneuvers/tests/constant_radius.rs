@@ -6,9 +6,11 @@
 //! measured closed loop is that of a linear single-track model, once the model has what
 //! the plant's yaw balance has and the plain model lacks.
 //!
-//! - Plain model `U = (m / L)(l_r / C_f - l_f / C_r)` (Gillespie 1992, ch. 6): the plant
-//!   has tire aligning moments, load transfer and camber that it lacks, and measures about
-//!   +37 % above it for the sedan. We check the sign and the order of magnitude only:
+//! - Plain model `U = (m / L)(l_r / C_f - l_f / C_r)` (Gillespie 1992, ch. 6), its axle
+//!   stiffnesses carrying the suspension kinematics (`SingleTrack::from_vehicle`): the plant
+//!   has tire aligning moments, load transfer and camber that it lacks, and measures
+//!   +16.6 % above it for the sedan (2.819e-3 vs 2.418e-3 rad/(m/s^2); +37 % before the
+//!   sedan had kinematics, which add the same to both). We check the sign and the order of magnitude only:
 //!   `1 <= U / U_plain <= 2` (the extra effects all add understeer here).
 //! - Refined model with pneumatic trail: the plant's yaw equation includes each tire's
 //!   aligning moment `M_z` (crates/vehicle/src/plant.rs), which for small slip is
@@ -16,7 +18,9 @@
 //!   force point back by `t`: lever arms `a_f = l_f - t_f`, `a_r = l_r + t_r`, and the
 //!   steady state becomes `U = m / (a_f + a_r) (a_r / C_f - a_f / C_r)`. `C` and `dM_z/d alpha`
 //!   are read from the vehicle's own tires at their static loads and static camber (central
-//!   differences at +-0.002 rad). The plant measures about 10 % above this reference; the
+//!   differences at +-0.002 rad); the trail is the tires' own, the suspension kinematics
+//!   then act on `C` as in the plain model. The plant measures 5.9 % above this reference
+//!   (2.662e-3; about 10 % before the sedan had kinematics); the
 //!   rest is load transfer, which acts to first order in `a_y` through the tires'
 //!   camber and offset terms (the outer wheel carries more load) and to second order
 //!   through load sensitivity. Tolerance: 15 %.
@@ -69,8 +73,13 @@ fn refined_understeer_gradient(vehicle: &Vehicle) -> f64 {
     let model = SingleTrack::from_vehicle(vehicle);
     let (cf, kf) = axle_stiffness(vehicle, 0, 10.0);
     let (cr, kr) = axle_stiffness(vehicle, 1, 10.0);
+    // The trail is the tires' own (their M_z over their F_y), so it takes the tires'
+    // stiffness; the suspension kinematics act on the axles' stiffness as
+    // SingleTrack::from_vehicle folds them in (none: as is).
     let af = model.lf_m - kf / cf;
     let ar = model.lr_m + kr / cr;
+    let [lambda_f, lambda_r] = vehicle.steady_kinematic_steer_rad_per_n();
+    let (cf, cr) = (cf / (1.0 - cf * lambda_f), cr / (1.0 - cr * lambda_r));
     model.mass_kg / (af + ar) * (ar / cf - af / cr)
 }
 

@@ -20,13 +20,19 @@
 //! R = L^2 C_f C_r / (dM (C_f + C_r))      (the single-track model with a yaw moment, v -> 0)
 //! ```
 //!
-//! with the axle cornering stiffnesses of [`SingleTrack::from_vehicle`]. Seed car, 50 / 150
-//! N*m: dM = 100 / 0.3374 * 0.69 = 204.5 N*m, R = 1773 m; the plant runs on 1782 m at 10 s
-//! (+0.5 %; 0 / 200 N*m: 887.1 m for 886.5 m; the heading gained from 2 to 10 s is 0.35 %
-//! short of distance / R). `ev_awd`, 50 / 150 N*m on both axles: dM = 100 / 0.3359 *
-//! 1.58 / 2 + 100 / 0.3363 * 1.57 / 2 = 468.6 N*m, R = 1232 m, run on 1247 m (+1.2 %; on the
-//! front or the rear axle only: 2485 m for 2455 m and 2502 m for 2473 m, +1.2 %; heading
-//! 0.7 % short). (With the
+//! with the axle cornering stiffnesses of [`SingleTrack::with_wheel_loads`] at the static
+//! loads and, of the suspension kinematics, the lateral-force compliance steer `k` only
+//! (`C / (1 - C k / 2)`; with no lateral acceleration the body does not roll, so roll and
+//! bump steer and camber do not act). Seed car, 50 / 150 N*m: dM = 100 / 0.3374 * 0.69 =
+//! 204.5 N*m, R = 1773 m; the plant runs on 1782 m at 10 s (+0.5 %; 0 / 200 N*m: 887.1 m
+//! for 886.5 m; the heading gained from 2 to 10 s is 0.35 % short of distance / R).
+//! `ev_awd`, 50 / 150 N*m on both axles: dM = 100 / 0.3359 * 1.58 / 2 + 100 / 0.3363 *
+//! 1.57 / 2 = 468.6 N*m, R = 1177 m, run on 1208 m (+2.7 %; on the front or the rear axle
+//! only: 2408 m for 2345 m and 2426 m for 2362 m, +2.7 %; heading 1.5 % short). Without
+//! its kinematics the ev_awd runs on 1247 m for 1232 m (+1.2 %): the compliance steer,
+//! which here turns the car into the yaw moment (the front force points out of the turn
+//! and the front wheels steer away from it), shortens the run's radius by 3.5 % against
+//! the estimate's 4.5 %. (With the
 //! loaded radius R_l = R0 - Fz / k_z as the lever instead, the estimates come out 2-3.5 %
 //! short of the runs.) Tolerance 3 %: the estimate leaves out the aligning moment (seed
 //! car: trail 17 / 12 mm on L = 2.443 m, 0.2 %), the drive slip's small loss of cornering
@@ -80,8 +86,20 @@ fn radius_estimate(vehicle: &Vehicle, left_nm: f64, right_nm: f64) -> f64 {
 /// The hand estimate of the radius for the four wheel torques (FL, FR, RL, RR): the yaw
 /// moment is the sum of the two axles' `(T_R - T_L) / R_l * t / 2`.
 fn radius_estimate_wheels(vehicle: &Vehicle, torques_nm: [f64; 4]) -> f64 {
-    let st = SingleTrack::from_vehicle(vehicle);
     let loads = vehicle.static_loads_n();
+    // The axles' stiffnesses with their lateral-force compliance steer only: with a yaw
+    // moment and no lateral acceleration the body does not roll, so roll steer, bump steer
+    // and camber (which SingleTrack::from_vehicle folds in for steady cornering) do not act.
+    let mut st = SingleTrack::with_wheel_loads(
+        vehicle.params(),
+        vehicle.tire(FL),
+        vehicle.tire(RL),
+        0.5 * (loads[FL] + loads[FR]),
+        0.5 * (loads[RL] + loads[RR]),
+    );
+    let s = &vehicle.params().suspension;
+    st.cf_n_per_rad /= 1.0 - st.cf_n_per_rad * 0.5 * s.compliance_steer_front_rad_per_n;
+    st.cr_n_per_rad /= 1.0 - st.cr_n_per_rad * 0.5 * s.compliance_steer_rear_rad_per_n;
     let g = &vehicle.params().geometry;
     let dm: f64 = [(FL, FR, g.track_front_m), (RL, RR, g.track_rear_m)]
         .into_iter()

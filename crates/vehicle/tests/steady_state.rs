@@ -130,10 +130,6 @@ impl Linear {
             front_n,
             rear_n,
         );
-        // The suspension kinematics as SingleTrack::from_vehicle folds them in (none: as is).
-        let [kf, kr] = vehicle.steady_kinematic_steer_rad_per_n();
-        st.cf_n_per_rad /= 1.0 - st.cf_n_per_rad * kf;
-        st.cr_n_per_rad /= 1.0 - st.cr_n_per_rad * kr;
         let (nf, nr) = if with_trail {
             (
                 2.0 * aligning_stiffness(vehicle.tire(0), front_n, vx_mps),
@@ -142,9 +138,19 @@ impl Linear {
         } else {
             (0.0, 0.0)
         };
+        // The trail is the tires' own (their M_z over their F_y): it takes the tires'
+        // stiffness, before the suspension kinematics act on the axles' as
+        // SingleTrack::from_vehicle folds them in (none: as is).
+        let (lf_eff_m, lr_eff_m) = (
+            st.lf_m - nf / st.cf_n_per_rad,
+            st.lr_m + nr / st.cr_n_per_rad,
+        );
+        let [kf, kr] = vehicle.steady_kinematic_steer_rad_per_n();
+        st.cf_n_per_rad /= 1.0 - st.cf_n_per_rad * kf;
+        st.cr_n_per_rad /= 1.0 - st.cr_n_per_rad * kr;
         Self {
-            lf_eff_m: st.lf_m - nf / st.cf_n_per_rad,
-            lr_eff_m: st.lr_m + nr / st.cr_n_per_rad,
+            lf_eff_m,
+            lr_eff_m,
             st,
         }
     }
