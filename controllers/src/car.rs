@@ -56,8 +56,14 @@ pub struct Car {
     pub motor_time_constant_s: f64,
     /// Lag of the brake torque, s.
     pub brake_time_constant_s: f64,
-    /// The linear single-track model at the static loads.
+    /// The linear single-track model at the static loads, its axle stiffnesses carrying the
+    /// suspension kinematics ([`SingleTrack::from_vehicle`]).
     pub single_track: SingleTrack,
+    /// The suspension kinematics and compliance as an equivalent road-wheel steer per N of
+    /// axle lateral force in steady cornering, rad/N (front, rear; ISO: positive steers the
+    /// axle toward its force; [`Vehicle::steady_kinematic_steer_rad_per_n`]). Both 0 without
+    /// kinematics.
+    pub kinematic_steer_rad_per_n: [f64; 2],
     /// The four tires (FL, FR, RL, RR), each mounted on its side, for the MPC's
     /// linearisation.
     pub tires: [Tire; 4],
@@ -102,6 +108,7 @@ impl Car {
             motor_time_constant_s: p.powertrain.time_constant_s,
             brake_time_constant_s: p.brakes.time_constant_s,
             single_track: SingleTrack::from_vehicle(vehicle),
+            kinematic_steer_rad_per_n: vehicle.steady_kinematic_steer_rad_per_n(),
             tires: std::array::from_fn(|i| vehicle.tire(i).clone()),
         }
     }
@@ -136,6 +143,32 @@ impl Car {
     /// Mean front road-wheel angle of a steering-wheel angle, rad.
     pub fn road_wheel_angle_rad(&self, steering_wheel_angle_rad: f64) -> f64 {
         steering_wheel_angle_rad / self.steering_ratio
+    }
+
+    /// The axles' steer from the suspension kinematics at a lateral acceleration (m/s^2),
+    /// rad (front, rear; ISO, added to the road-wheel angle): in steady cornering each axle
+    /// carries the force `m_a a_y` of its share of the mass (`m l_r / L` front, `m l_f / L`
+    /// rear), and steers by [`Car::kinematic_steer_rad_per_n`] times it. So the tires' slip
+    /// angles are `alpha_f = beta + l_f r / v_x - delta - s_f` and `alpha_r = beta - l_r r /
+    /// v_x - s_r`.
+    pub fn kinematic_steer_rad(&self, ay_mps2: f64) -> [f64; 2] {
+        let l = self.wheelbase_m();
+        let axle_mass = [self.mass_kg * self.lr_m / l, self.mass_kg * self.lf_m / l];
+        std::array::from_fn(|a| self.kinematic_steer_rad_per_n[a] * axle_mass[a] * ay_mps2)
+    }
+
+    /// How much of a wheel's lateral-force change its tire makes when the kinematics steer
+    /// the axle with its force, dimensionless: `1 / (1 + C lambda_w)` for a tire slope `C`
+    /// (N/rad, ISO: <= 0) and the steer per N of the wheel's own force `lambda_w = 2 lambda`
+    /// (each wheel carries half of its axle's force), kept at 0.2 or more (a strongly
+    /// oversteering compliance would otherwise invert the slope). 1 without kinematics.
+    pub fn kinematic_force_share(&self, axle: usize, slope_n_per_rad: f64) -> f64 {
+        let lambda = self.kinematic_steer_rad_per_n[axle];
+        if lambda == 0.0 {
+            1.0
+        } else {
+            1.0 / (1.0 + 2.0 * lambda * slope_n_per_rad).max(0.2)
+        }
     }
 
     /// Wheel loads estimated from the measured accelerations, N (FL, FR, RL, RR): the

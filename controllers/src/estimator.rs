@@ -10,7 +10,9 @@
 //!   drift (0.1 m/s^2 at 20 m/s: 0.3 deg/s).
 //! - model: the rear axle of the single-track model in quasi-steady state, `Fy_r = m a_y
 //!   l_f / L = -C_r alpha_r` with `alpha_r = beta - l_r r / v_x`, so `beta = l_r r / v_x -
-//!   m l_f a_y / (L C_r)`. No drift, but wrong once the rear tires saturate.
+//!   m l_f a_y / (L C_r)` (`C_r` the axle's stiffness with the suspension kinematics folded
+//!   in, which is what relates the axle's force to `beta - l_r r / v_x`). No drift, but
+//!   wrong once the rear tires saturate.
 //!
 //! The estimate integrates the kinematics and is pulled toward the model with the time
 //! constant `tau = tau_0 / w`, `w = exp(-(|a_y| / a_lin)^2)`, `a_lin` = 0.5 mu g: in
@@ -35,7 +37,9 @@
 //!
 //! Configured (`mu`, the largest the controller assumes) or, with `estimate_mu`, estimated
 //! from how much of its tires' grip the car uses. At the estimated slip angles of the axles
-//! (`alpha_f = beta + l_f r / v_x - delta`, `alpha_r = beta - l_r r / v_x`) and the
+//! (`alpha_f = beta + l_f r / v_x - delta - s_f`, `alpha_r = beta - l_r r / v_x - s_r`, with
+//! `s_f`, `s_r` the suspension kinematics' steady steer at the measured `a_y`,
+//! [`Car::kinematic_steer_rad`]) and the
 //! estimated wheel loads, the car's own tire model gives the lateral force the four tires
 //! would make on a road of friction `mu`, `F(mu)`; the measured `m a_y` is what they make.
 //! In the linear range `F` does not depend on `mu` (the cornering stiffness is the same on
@@ -187,9 +191,10 @@ impl Estimator {
         if self.estimate_mu && vx > MIN_SPEED_MPS {
             let st = &car.single_track;
             let r = s.yaw_rate_radps;
+            let [steer_f, steer_r] = car.kinematic_steer_rad(ay);
             let alpha = [
-                self.beta + st.lf_m * r / vx - delta,
-                self.beta - st.lr_m * r / vx,
+                self.beta + st.lf_m * r / vx - delta - steer_f,
+                self.beta - st.lr_m * r / vx - steer_r,
             ];
             let h = 0.05;
             let mu0 = self.mu.max(MIN_MU + h);

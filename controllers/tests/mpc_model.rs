@@ -42,15 +42,38 @@ fn kappa_for(car: &Car, w: usize, p: &WheelPoint) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// A tire's lateral force at combined slip making `p.fx_n`, N.
+fn tire_fy(car: &Car, w: usize, p: &WheelPoint) -> f64 {
+    let kappa = kappa_for(car, w, p);
+    car.tires[w]
+        .evaluate(
+            &TireInput {
+                fz_n: p.fz_n,
+                kappa,
+                alpha_rad: p.alpha_rad,
+                gamma_rad: 0.0,
+                vx_mps: p.vx_mps,
+                mu: p.mu,
+            },
+            SlipMode::Combined,
+        )
+        .fy_n
+}
+
 /// The nonlinear rates [beta', r'] of the single-track motion with the four tires at
-/// combined slip (the model's equations without the linearisation).
+/// combined slip (the model's equations without the linearisation). With suspension
+/// kinematics each axle steers by its steady steer at the operating point's lateral
+/// acceleration, `s`, plus `2 lambda` per N of the wheel's force change from the operating
+/// point: the wheel's force solves `F = Fy(alpha - s - 2 lambda (F - F_op))`, found by
+/// bisection.
 fn rates(car: &Car, op: &OperatingPoint, beta: f64, r: f64, f_kn: [f64; 4]) -> [f64; 2] {
     let v = op.vx_mps;
+    let steer = car.kinematic_steer_rad(op.lateral_acceleration_mps2);
     let (mut fy_sum, mut mz) = (0.0, 0.0);
     for i in 0..4 {
         let (x, y) = car.wheel_position_m[i];
         let d = if i < 2 { op.road_wheel_angle_rad } else { 0.0 };
-        let alpha = beta + x * r / v - d;
+        let alpha = beta + x * r / v - d - steer[i / 2];
         let fx = op.driver_force_n[i] + 1000.0 * f_kn[i];
         let p = WheelPoint {
             fz_n: op.wheel_load_n[i],
@@ -60,20 +83,41 @@ fn rates(car: &Car, op: &OperatingPoint, beta: f64, r: f64, f_kn: [f64; 4]) -> [
             mu: op.mu,
             kappa_max: op.kappa_max,
         };
-        let kappa = kappa_for(car, i, &p);
-        let fy = car.tires[i]
-            .evaluate(
-                &TireInput {
-                    fz_n: p.fz_n,
-                    kappa,
-                    alpha_rad: alpha,
-                    gamma_rad: 0.0,
-                    vx_mps: v,
-                    mu: op.mu,
-                },
-                SlipMode::Combined,
-            )
-            .fy_n;
+        let lambda = 2.0 * car.kinematic_steer_rad_per_n[i / 2];
+        let fy = if lambda == 0.0 {
+            tire_fy(car, i, &p)
+        } else {
+            let (x0, d0) = (
+                car.wheel_position_m[i].0,
+                if i < 2 { op.road_wheel_angle_rad } else { 0.0 },
+            );
+            let at_op = WheelPoint {
+                alpha_rad: op.sideslip_rad + x0 * op.yaw_rate_radps / v - d0 - steer[i / 2],
+                fx_n: op.driver_force_n[i] + 1000.0 * op.applied_kn[i],
+                ..p
+            };
+            let f_op = tire_fy(car, i, &at_op);
+            let excess = |f: f64| {
+                f - tire_fy(
+                    car,
+                    i,
+                    &WheelPoint {
+                        alpha_rad: alpha - lambda * (f - f_op),
+                        ..p
+                    },
+                )
+            };
+            let (mut lo, mut hi) = (-3.0 * p.fz_n, 3.0 * p.fz_n);
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                if excess(mid) < 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            0.5 * (lo + hi)
+        };
         let (sd, cd) = d.sin_cos();
         fy_sum += fy * cd + fx * sd;
         mz += fy * (x * cd + y * sd) + fx * (x * sd - y * cd);
@@ -97,6 +141,7 @@ fn cornering_and_braking(car: &Car) -> OperatingPoint {
         known_kn: [0.0; 4],
         time_constant_s: [0.05; 4],
         kappa_max: 0.12,
+        lateral_acceleration_mps2: 5.0,
     }
 }
 
@@ -188,6 +233,7 @@ fn at_small_slip_the_model_is_the_linear_single_track_model() {
             known_kn: [0.0; 4],
             time_constant_s: [0.05; 4],
             kappa_max: 0.12,
+            lateral_acceleration_mps2: 0.0,
         };
         let m = model::continuous(&car, &op);
         // The single-track model's state is [v_y, r]; ours [beta = v_y / v, r].

@@ -340,6 +340,7 @@ impl Mpc {
             known_kn,
             time_constant_s: self.time_constant_s,
             kappa_max: self.core.allocator.limiter.slip_limit,
+            lateral_acceleration_mps2: e.ay_mps2,
         }
     }
 

@@ -32,13 +32,18 @@
 //! actually makes: a wheel the limiter holds makes less than its driver asks):
 //!
 //! ```text
-//! alpha_i = beta + x_i r / v_x - delta_i
+//! alpha_i = beta + x_i r / v_x - delta_i - s_i
 //! beta'   = sum_i (Fy_i cos(delta_i) + Fx_i sin(delta_i)) / (m v_x) - r
 //! r'      = sum_i (Fy_i (x_i cos(delta_i) + y_i sin(delta_i)) + Fx_i (x_i sin(delta_i) - y_i cos(delta_i))) / I_z
 //! f_i'    = (u_i + d_i - f_i) / tau_i
 //! ```
 //!
-//! with `tau_i` the brake's time constant, or the motor's at a wheel whose own motor the
+//! with `s_i` the suspension kinematics' steady steer of wheel i's axle at the lateral
+//! acceleration of the operating point ([`Car::kinematic_steer_rad`]) and, about it, each
+//! wheel's slopes `C_alpha`, `C_x` scaled by `1 / (1 + 2 lambda C_alpha)`
+//! ([`Car::kinematic_force_share`]): the kinematics steer the axle by `lambda` per N of its
+//! force, so of a slip change the tire makes that share (the single-track model's
+//! `C / (1 - C lambda)`, ISO signs); `tau_i` the brake's time constant, or the motor's at a wheel whose own motor the
 //! controller uses, and `d_i` a known force change added to the command (the understeer
 //! braking). The driver's road-wheel angle over the horizon enters as a known
 //! disturbance. The model is discretised by the zero-order hold (the exponential of the
@@ -225,6 +230,9 @@ pub struct OperatingPoint {
     pub time_constant_s: [f64; 4],
     /// Largest |kappa| (the slip limiter's), dimensionless.
     pub kappa_max: f64,
+    /// Lateral acceleration in the ground plane, m/s^2: sets the suspension kinematics'
+    /// steer of the axles ([`Car::kinematic_steer_rad`]; no effect without kinematics).
+    pub lateral_acceleration_mps2: f64,
 }
 
 /// The continuous affine model `x' = A x + B u + b_delta (delta - delta0) + c`.
@@ -242,7 +250,8 @@ pub struct Continuous {
     pub b_steer: SVector<f64, NX>,
     /// Constant term.
     pub c: SVector<f64, NX>,
-    /// Each wheel's linearisation.
+    /// Each wheel's tire linearisation (the tire's own slopes; the model's carry the
+    /// suspension kinematics' share, [`Car::kinematic_force_share`]).
     pub wheels: [WheelLateral; 4],
 }
 
@@ -258,6 +267,7 @@ pub fn continuous(car: &Car, op: &OperatingPoint) -> Continuous {
     let mut c = SVector::<f64, NX>::zeros();
     a[(0, 1)] = -1.0;
     let mut wheels = [WheelLateral::default(); 4];
+    let kinematic_steer = car.kinematic_steer_rad(op.lateral_acceleration_mps2);
     for i in 0..NW {
         let (x, y) = car.wheel_position_m[i];
         let d = if i < 2 { delta } else { 0.0 };
@@ -268,7 +278,7 @@ pub fn continuous(car: &Car, op: &OperatingPoint) -> Continuous {
             &car.tires[i],
             &WheelPoint {
                 fz_n: op.wheel_load_n[i],
-                alpha_rad: alpha0,
+                alpha_rad: alpha0 - kinematic_steer[i / 2],
                 fx_n: fx0,
                 vx_mps: v,
                 mu: op.mu,
@@ -276,7 +286,11 @@ pub fn continuous(car: &Car, op: &OperatingPoint) -> Continuous {
             },
         );
         wheels[i] = w;
-        let (ca, cx) = (w.dfy_dalpha_n_per_rad, w.dfy_dfx);
+        // The suspension kinematics steer the axle with its force: of a slip-angle (or
+        // longitudinal-force) change the tire makes this share of the force change.
+        let share = car.kinematic_force_share(i / 2, w.dfy_dalpha_n_per_rad);
+        let (ca, cx) = (share * w.dfy_dalpha_n_per_rad, share * w.dfy_dfx);
+        let secant = car.kinematic_force_share(i / 2, w.secant_n_per_rad) * w.secant_n_per_rad;
         // Fx = kx + 1000 f and Fy = ky + ca (beta + x r / v) + cx 1000 f about the wheel's
         // actual forces (a wheel in ABS makes less than its driver asks).
         // A held wheel's force does not follow its command (until the command falls below
@@ -299,8 +313,8 @@ pub fn continuous(car: &Car, op: &OperatingPoint) -> Continuous {
         if i < 2 {
             b_delta[0] -= lat * ca / (m * v);
             b_delta[1] -= arm_fy * ca / iz;
-            b_steer[0] -= lat * w.secant_n_per_rad / (m * v);
-            b_steer[1] -= arm_fy * w.secant_n_per_rad / iz;
+            b_steer[0] -= lat * secant / (m * v);
+            b_steer[1] -= arm_fy * secant / iz;
         }
         let tau = op.time_constant_s[i].max(MIN_TIME_CONSTANT_S);
         a[(2 + i, 2 + i)] = -1.0 / tau;
