@@ -8,9 +8,10 @@
 //!
 //! - Plain model `U = (m / L)(l_r / C_f - l_f / C_r)` (Gillespie 1992, ch. 6), its axle
 //!   stiffnesses carrying the suspension kinematics (`SingleTrack::from_vehicle`): the plant
-//!   has tire aligning moments, load transfer and camber that it lacks, and measures
-//!   +16.6 % above it for the sedan (2.819e-3 vs 2.418e-3 rad/(m/s^2); +37 % before the
-//!   sedan had kinematics, which add the same to both). We check the sign and the order of magnitude only:
+//!   has tire aligning moments, load transfer and camber that it lacks, and measures about
+//!   +37 % above it for the sedan (which has no kinematics; with a strut/multi-link set of
+//!   kinematics tried on it, 2.819e-3 vs 2.418e-3 rad/(m/s^2), +16.6 %: the kinematics add
+//!   about the same to both). We check the sign and the order of magnitude only:
 //!   `1 <= U / U_plain <= 2` (the extra effects all add understeer here).
 //! - Refined model with pneumatic trail: the plant's yaw equation includes each tire's
 //!   aligning moment `M_z` (crates/vehicle/src/plant.rs), which for small slip is
@@ -19,8 +20,8 @@
 //!   steady state becomes `U = m / (a_f + a_r) (a_r / C_f - a_f / C_r)`. `C` and `dM_z/d alpha`
 //!   are read from the vehicle's own tires at their static loads and static camber (central
 //!   differences at +-0.002 rad); the trail is the tires' own, the suspension kinematics
-//!   then act on `C` as in the plain model. The plant measures 5.9 % above this reference
-//!   (2.662e-3; about 10 % before the sedan had kinematics); the
+//!   then act on `C` as in the plain model. The plant measures about 10 % above this
+//!   reference (5.9 % with the kinematics tried, 2.662e-3); the
 //!   rest is load transfer, which acts to first order in `a_y` through the tires'
 //!   camber and offset terms (the outer wheel carries more load) and to second order
 //!   through load sensitivity. Tolerance: 15 %.

@@ -27,12 +27,13 @@
 //! 204.5 N*m, R = 1773 m; the plant runs on 1782 m at 10 s (+0.5 %; 0 / 200 N*m: 887.1 m
 //! for 886.5 m; the heading gained from 2 to 10 s is 0.35 % short of distance / R).
 //! `ev_awd`, 50 / 150 N*m on both axles: dM = 100 / 0.3359 * 1.58 / 2 + 100 / 0.3363 *
-//! 1.57 / 2 = 468.6 N*m, R = 1177 m, run on 1208 m (+2.7 %; on the front or the rear axle
-//! only: 2408 m for 2345 m and 2426 m for 2362 m, +2.7 %; heading 1.5 % short). Without
-//! its kinematics the ev_awd runs on 1247 m for 1232 m (+1.2 %): the compliance steer,
-//! which here turns the car into the yaw moment (the front force points out of the turn
-//! and the front wheels steer away from it), shortens the run's radius by 3.5 % against
-//! the estimate's 4.5 %. (With the
+//! 1.57 / 2 = 468.6 N*m, R = 1232 m, run on 1247 m (+1.2 %; on the front or the rear axle
+//! only: 2485 m for 2455 m and 2502 m for 2473 m, +1.2 %; heading 0.7 % short). With a
+//! strut/multi-link set of kinematics tried on it (compliance steer -1.75e-6 / +0.5e-6
+//! rad/N) it runs on 1208 m for 1177 m (+2.7 %, heading 1.5 % short): the compliance
+//! steer, which here turns the car into the yaw moment (the front force points out of the
+//! turn and the front wheels steer away from it), shortens the run's radius by 3.5 %
+//! against the estimate's 4.5 %. (With the
 //! loaded radius R_l = R0 - Fz / k_z as the lever instead, the estimates come out 2-3.5 %
 //! short of the runs.) Tolerance 3 %: the estimate leaves out the aligning moment (seed
 //! car: trail 17 / 12 mm on L = 2.443 m, 0.2 %), the drive slip's small loss of cornering
