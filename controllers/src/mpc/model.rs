@@ -43,8 +43,8 @@
 //! wheel's slopes `C_alpha`, `C_x` scaled by `1 / (1 + 2 lambda C_alpha)`
 //! ([`Car::kinematic_force_share`]): the kinematics steer the axle by `lambda` per N of its
 //! force, so of a slip change the tire makes that share (the single-track model's
-//! `C / (1 - C lambda)`, ISO signs); `tau_i` the brake's time constant, or the motor's at a wheel whose own motor the
-//! controller uses, and `d_i` a known force change added to the command (the understeer
+//! `C / (1 - C lambda)`, ISO signs); `tau_i` the brake's time constant, or the motor's at a
+//! wheel whose own motor the controller uses, and `d_i` a known force change added to the command (the understeer
 //! braking). The driver's road-wheel angle over the horizon enters as a known
 //! disturbance. The model is discretised by the zero-order hold (the exponential of the
 //! augmented matrix).
