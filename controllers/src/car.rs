@@ -164,11 +164,7 @@ impl Car {
     /// oversteering compliance would otherwise invert the slope). 1 without kinematics.
     pub fn kinematic_force_share(&self, axle: usize, slope_n_per_rad: f64) -> f64 {
         let lambda = self.kinematic_steer_rad_per_n[axle];
-        if lambda == 0.0 {
-            1.0
-        } else {
-            1.0 / (1.0 + 2.0 * lambda * slope_n_per_rad).max(0.2)
-        }
+        1.0 / (1.0 + 2.0 * lambda * slope_n_per_rad).max(0.2)
     }
 
     /// Wheel loads estimated from the measured accelerations, N (FL, FR, RL, RR): the

@@ -113,13 +113,10 @@ impl SingleTrack {
             0.5 * (loads[0] + loads[1]),
             0.5 * (loads[2] + loads[3]),
         );
+        // lambda = 0 leaves C as it is, to the bit (C / 1).
         let [front, rear] = vehicle.steady_kinematic_steer_rad_per_n();
-        if front != 0.0 {
-            st.cf_n_per_rad /= 1.0 - st.cf_n_per_rad * front;
-        }
-        if rear != 0.0 {
-            st.cr_n_per_rad /= 1.0 - st.cr_n_per_rad * rear;
-        }
+        st.cf_n_per_rad /= 1.0 - st.cf_n_per_rad * front;
+        st.cr_n_per_rad /= 1.0 - st.cr_n_per_rad * rear;
         st
     }
 

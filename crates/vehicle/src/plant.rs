@@ -294,18 +294,17 @@ impl Vehicle {
             1.0 - s.roll_stiffness_front_share,
         ];
         let rc = [s.roll_centre_height_front_m, s.roll_centre_height_rear_m];
-        let per_axle = |front: f64, rear: f64| [front, rear];
-        let compliance = per_axle(
+        let compliance = [
             s.compliance_steer_front_rad_per_n,
             s.compliance_steer_rear_rad_per_n,
-        );
-        let roll_steer = per_axle(s.roll_steer_front, s.roll_steer_rear);
-        let bump_steer = per_axle(s.bump_steer_front_rad_per_m, s.bump_steer_rear_rad_per_m);
-        let camber_roll = per_axle(s.camber_per_roll_front, s.camber_per_roll_rear);
-        let camber_bump = per_axle(
+        ];
+        let roll_steer = [s.roll_steer_front, s.roll_steer_rear];
+        let bump_steer = [s.bump_steer_front_rad_per_m, s.bump_steer_rear_rad_per_m];
+        let camber_roll = [s.camber_per_roll_front, s.camber_per_roll_rear];
+        let camber_bump = [
             s.camber_per_bump_front_rad_per_m,
             s.camber_per_bump_rear_rad_per_m,
-        );
+        ];
         std::array::from_fn(|a| {
             let track = 2.0 * d.half_track_m[a];
             // The load transfer per radian of roll in steady cornering, N/rad.
