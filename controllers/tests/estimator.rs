@@ -2,7 +2,8 @@
 //! sensor), on the runs where a controller needs it: the error of the estimate the
 //! controller used against the plant's true sideslip, beside the error of assuming no
 //! sideslip at all, on the FMVSS 126 sine with dwell (6.5 A, the single trace run) and the
-//! ISO 3888-1 lane change at 80 km/h, with each controller. The estimate must be much better
+//! ISO 3888-1 lane change at 80 km/h (the seed car at 90, where it needs a controller),
+//! with each controller. The estimate must be much better
 //! than assuming no sideslip (RMS error below 0.6 of the true sideslip's RMS, and below
 //! 1 deg) with a peak error below 3 deg; the test prints the figures.
 
@@ -34,9 +35,20 @@ fn errors(r: &yawlab_sim::RunResult) -> (f64, f64, f64) {
 fn the_estimate_follows_the_true_sideslip() {
     for car in ["seed_car", "sedan", "ev_awd"] {
         let v = vehicle(car);
+        // The lane change where the passive car needs the controller: at 80 km/h the seed
+        // car passes it on its own with 1.1 deg of sideslip (0.40 deg RMS, of the order of
+        // the sensors' bias drift, 0.25 deg RMS of estimate error), at 90 km/h it slides
+        // through with 49 deg and 6 cones; the sedan and the ev_awd slide at 80 km/h.
+        let lane_change_kmh = if car == "seed_car" { 90.0 } else { 80.0 };
         for (name, options) in [
             ("sine_with_dwell", ManeuverOptions::default()),
-            ("lane_change", ManeuverOptions::default()),
+            (
+                "lane_change",
+                ManeuverOptions {
+                    speed_kmh: Some(lane_change_kmh),
+                    ..ManeuverOptions::default()
+                },
+            ),
         ] {
             let m = maneuver(name, &v, options);
             for c in ACTIVE {

@@ -1,16 +1,18 @@
 //! ISO 3888-1 double lane changes where the passive car loses control, side by side with
 //! each controller: the seed car at 80 km/h on mu 0.3 (it cannot make the course and
 //! understeers off it) and at 120 km/h on a dry road (it spins out of the second lane
-//! change and leaves the course), the sedan and the ev_awd at 80 km/h on a dry road (they
-//! slide through the course with 18-19 deg of sideslip). With a controller the car never
-//! spins; where the passive car slides it slides less (its peak sideslip is lower); at 120
-//! km/h it stays on the course.
-//! The sedan and the ev_awd hit fewer cones with each controller (6 and 10 passive, 0-1
-//! controlled at each of the sensor seeds 0-3; peak sideslip 19.1 / 20.8 deg passive,
-//! 2.5-4.9 controlled). For the seed car cone hits are printed, not asserted: on mu 0.3 the course
-//! is beyond the friction at 80 km/h with or without a controller (5 cones each), and at 120
-//! km/h the controlled car stays on the course and hits more cones over the whole course than
-//! the passive car did before it left it (see the README).
+//! change and leaves the course), the sedan and the ev_awd at 80 km/h on a dry road (the
+//! sedan slides off the course, the ev_awd through it, with 36 and 30 deg of sideslip). With a
+//! controller the car never spins; where the passive car slides it slides less (its peak
+//! sideslip is lower); at 120 km/h it stays on the course.
+//! The sedan and the ev_awd hit fewer cones with each controller (7 and 11 passive; at the
+//! sensor seeds 0-3 the sedan 0 with each controller, the ev_awd 0-4; peak sideslip 36.3 /
+//! 29.9 deg passive, 2.5-5.7 controlled). The throttle is held from the first gate (ISO
+//! 3888-1), so the controllers' braking slows the car through the course (to 52-56 km/h at
+//! the last gate). For the seed car cone hits are printed, not asserted: on mu 0.3 the
+//! course is beyond the friction at 80 km/h with or without a controller (4-5 cones each),
+//! and at 120 km/h the controlled car stays on the course and hits more cones over the whole
+//! course (10-14) than the passive car did before it left it (8; see the README).
 
 mod common;
 
@@ -18,12 +20,12 @@ use common::{maneuver, metric, peak_abs, run, run_with, vehicle, ACTIVE};
 use yawlab_maneuvers::ManeuverOptions;
 use yawlab_sim::{Ending, SensorModel};
 
-/// The production sensors' noise seeds the sedan and ev_awd runs are checked at: at the
-/// limit a run's cone count and sideslip move with the noise (the passive car has no
-/// sensors), so the claim rests on several. (At 120 km/h the seed car's LQR run slides more
-/// than the passive car's 28.1 deg on five of seeds 0-7, 19.5 / 27.5 / 44.1 / 18.9 / 34.8 /
-/// 50.7 / 38.9 / 40.0 deg, where PID stays at 10.6-11.6 and MPC at 6.9-24.0: an open defect,
-/// so that case is checked at seed 0 only.)
+/// The production sensors' noise seeds each controller is checked at: at the limit a run's
+/// cone count and sideslip move with the noise (the passive car has no sensors), so the
+/// claim rests on several. (At 120 km/h the seed car's LQR run slid more than the passive
+/// car on five of seeds 0-7 while the driver held the speed through the course, re-
+/// accelerating after each brake intervention; with the throttle held as ISO 3888-1 asks,
+/// its peak sideslip is 9.6-10.5 deg on every seed 0-7, PID 8.9-9.7, MPC 6.8-7.5.)
 const SEEDS: [u64; 4] = [0, 1, 2, 3];
 
 /// `slip_margin_deg`: how much more than the passive car's peak sideslip is accepted (0.3
@@ -99,9 +101,10 @@ fn seed_car_on_mu_0_3_at_80_kmh() {
         mu: Some(0.3),
         ..ManeuverOptions::default()
     };
-    // The passive car understeers straight off the course with 1.5 deg of sideslip; the
-    // controllers turn it further into the course and it slides more (4-6 deg), still far
-    // from a spin. Measured, not a goal: see the README's notes on this case.
+    // The passive car understeers straight off the course with 1.3 deg of sideslip; the
+    // controllers leave it with 1.0-1.8 deg, far from a spin (the margin allows more, as
+    // earlier tunings turned it further into the course with 4-6 deg). Measured, not a
+    // goal: see the README's notes on this case.
     check("seed_car", options, false, 5.0, false, &[0]);
 }
 
@@ -111,7 +114,7 @@ fn seed_car_at_120_kmh() {
         speed_kmh: Some(120.0),
         ..ManeuverOptions::default()
     };
-    check("seed_car", options, true, 0.3, false, &[0]);
+    check("seed_car", options, true, 0.3, false, &SEEDS);
 }
 
 #[test]

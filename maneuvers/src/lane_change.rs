@@ -47,9 +47,11 @@
 //! follower's own defaults (4 m, 0.8 s: 18 m at 80 km/h) cut the corners and hit cones;
 //! blends shorter than about 6 m ask for more grip than the car has. ISO 3888-2 uses the same
 //! follower with 5 m blends (the side lane is only 11 m long); with it the seed car passes
-//! up to about 55 km/h. ISO 3888-1 holds the entry speed
-//! ([`Longitudinal::HoldSpeed`]); ISO 3888-2 releases the throttle when the CG reaches the
-//! first gate ([`Longitudinal::HoldThenCoast`]).
+//! up to about 55 km/h. ISO 3888-1 holds the entry speed to the first gate and the throttle
+//! from there ([`Longitudinal::HoldThenThrottle`]: the drive torque that held the speed,
+//! fixed; a car that a stability controller slows in the course is not driven back up to
+//! speed); ISO 3888-2 releases the throttle when the CG reaches the first gate
+//! ([`Longitudinal::HoldThenCoast`]).
 //!
 //! # Vehicle width
 //!
@@ -186,7 +188,8 @@ impl LaneOffset {
 /// What the driver does with the throttle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Throttle {
-    /// Hold the entry speed through the course (ISO 3888-1).
+    /// Hold the entry speed until the CG reaches the first gate, then hold the throttle
+    /// where it is (ISO 3888-1: the pedal, not the speed, is held through the course).
     Held,
     /// Hold the entry speed until the CG reaches the first gate, then coast (ISO 3888-2).
     ReleasedAtEntry,
@@ -743,7 +746,10 @@ impl Maneuver for LaneChange {
 
     fn driver(&self, vehicle: &Vehicle) -> Box<dyn Driver> {
         let longitudinal = match self.spec.throttle {
-            Throttle::Held => Longitudinal::HoldSpeed(self.speed_mps),
+            Throttle::Held => Longitudinal::HoldThenThrottle {
+                speed_mps: self.speed_mps,
+                release_s: self.release_s(),
+            },
             Throttle::ReleasedAtEntry => Longitudinal::HoldThenCoast {
                 speed_mps: self.speed_mps,
                 release_s: self.release_s(),

@@ -153,8 +153,18 @@ fn passive_seed_car_passes_iso_3888_1_at_80_kmh() {
         metric(&r.report, "peak lateral acceleration") > 5.0,
         "{text}"
     );
-    let speed = metric(&r.report, "speed at the last gate");
-    assert!((speed - 80.0).abs() < 2.0, "throttle held: {text}");
+    // Throttle held (ISO 3888-1): the speed is held to the first gate, then the pedal; the
+    // swerves' tire drag slows the car (80 to 76.3 km/h) and nothing drives it back up.
+    let entry = metric(&r.report, "speed at the first gate");
+    let exit = metric(&r.report, "speed at the last gate");
+    assert!(
+        (entry - 80.0).abs() < 0.5,
+        "speed held to the first gate: {text}"
+    );
+    assert!(
+        (74.0..79.0).contains(&exit),
+        "pedal held, not the speed: {text}"
+    );
 }
 
 #[test]

@@ -95,8 +95,8 @@ def test_its_held_out_return_lies_between_the_passive_cars_and_the_pids(policy):
     learned = held_out_return(policy, "yawlab/YawControl-v1", **kwargs)
     pid = held_out_return(_Zeros("pid"), "yawlab/YawControl-v1", **kwargs)
     passive = held_out_return(_Zeros(), "yawlab/YawControl-v1", **kwargs)
-    assert learned == pytest.approx(1.55, abs=0.01)
-    assert pid == pytest.approx(2.30, abs=0.01)
-    assert passive == pytest.approx(-11.78, abs=0.01)
+    assert learned == pytest.approx(1.52, abs=0.01)
+    assert pid == pytest.approx(2.24, abs=0.01)
+    assert passive == pytest.approx(-6.10, abs=0.01)
     # It does not beat its base: the README says so, and this holds it to that.
     assert passive < learned < pid

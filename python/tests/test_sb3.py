@@ -115,8 +115,10 @@ def test_ppo_trains_through_the_adapter():
 
     venv = VecMonitor(make_vec_env(num_envs=4, **HARD))
     model = PPO("MlpPolicy", venv, n_steps=128, batch_size=128, n_epochs=1, seed=0, device="cpu")
-    model.learn(total_timesteps=1024)
-    assert model.num_timesteps >= 1024
+    # 512 steps per env: these lane changes end (the car leaves the course) after 290-412
+    # steps with random actions.
+    model.learn(total_timesteps=2048)
+    assert model.num_timesteps >= 2048
     # VecMonitor saw whole episodes end through the terminal observations.
     assert len(model.ep_info_buffer) > 0
     action, _ = model.predict(venv.reset(), deterministic=True)

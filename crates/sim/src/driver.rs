@@ -18,6 +18,16 @@ pub enum Longitudinal {
         /// Time the throttle is released, s.
         release_s: f64,
     },
+    /// Hold the entry speed until `release_s`, then hold the throttle: the drive and brake
+    /// torques the speed controller asked for at that instant stay fixed (a pedal held
+    /// still, not a speed held: a car that slows in the course is not driven back up to
+    /// speed, ISO 3888-1's "throttle held").
+    HoldThenThrottle {
+        /// Speed held, m/s.
+        speed_mps: f64,
+        /// Time from which the pedal is held where it is, s.
+        release_s: f64,
+    },
     /// No drive or brake torque.
     Coast,
     /// A fixed drive torque per wheel, N*m (FL, FR, RL, RR), for open-loop torque runs.
@@ -150,6 +160,9 @@ struct Pedals {
     longitudinal: Longitudinal,
     speed: SpeedController,
     last_time_s: Option<f64>,
+    /// The pedal's last torques (drive, brake), N*m, where
+    /// [`Longitudinal::HoldThenThrottle`] holds them.
+    held: ([f64; 4], [f64; 4]),
 }
 
 impl Pedals {
@@ -158,12 +171,14 @@ impl Pedals {
             longitudinal,
             speed: SpeedController::new(car),
             last_time_s: None,
+            held: ([0.0; 4], [0.0; 4]),
         }
     }
 
     fn reset(&mut self) {
         self.speed.integral = 0.0;
         self.last_time_s = None;
+        self.held = ([0.0; 4], [0.0; 4]);
     }
 
     fn request(&mut self, state: &VehicleState) -> ([f64; 4], [f64; 4], Option<f64>) {
@@ -185,6 +200,17 @@ impl Pedals {
                     (d, b, Some(speed_mps))
                 } else {
                     ([0.0; 4], [0.0; 4], None)
+                }
+            }
+            Longitudinal::HoldThenThrottle {
+                speed_mps,
+                release_s,
+            } => {
+                if state.time_s < release_s {
+                    self.held = self.speed.torques(speed_mps, state.vx_mps, dt);
+                    (self.held.0, self.held.1, Some(speed_mps))
+                } else {
+                    (self.held.0, self.held.1, None)
                 }
             }
             Longitudinal::Coast => ([0.0; 4], [0.0; 4], None),
@@ -400,5 +426,35 @@ mod tests {
         };
         let mut pedals = Pedals::new(car(), step);
         assert_eq!(pedals.request(&at(0.5, 20.0)).1, full);
+    }
+
+    #[test]
+    fn hold_then_throttle_holds_the_speed_then_the_pedal_where_it_was() {
+        let throttle = Longitudinal::HoldThenThrottle {
+            speed_mps: 20.0,
+            release_s: 0.5,
+        };
+        let mut pedals = Pedals::new(car(), throttle);
+        let mut hold = Pedals::new(car(), Longitudinal::HoldSpeed(20.0));
+        let mut last = ([0.0; 4], [0.0; 4]);
+        for (t, v) in [(0.0, 20.0), (0.1, 19.5), (0.3, 19.8), (0.49, 19.9)] {
+            let (d, b, target) = pedals.request(&at(t, v));
+            assert_eq!((d, b, target), hold.request(&at(t, v)), "t = {t}");
+            last = (d, b);
+        }
+        assert!(last.0.iter().any(|d| *d > 0.0), "{last:?}");
+        // From the release: the last torques, whatever the speed does; no speed aimed for.
+        for (t, v) in [(0.5, 19.0), (1.0, 15.0), (3.0, 25.0)] {
+            let (d, b, target) = pedals.request(&at(t, v));
+            assert_eq!((d, b), last, "t = {t}");
+            assert_eq!(target, None, "t = {t}");
+        }
+        // A reset forgets the held pedal and the speed controller's state.
+        pedals.reset();
+        let mut fresh = Pedals::new(car(), Longitudinal::HoldSpeed(20.0));
+        assert_eq!(
+            pedals.request(&at(0.0, 19.0)),
+            fresh.request(&at(0.0, 19.0))
+        );
     }
 }
