@@ -213,7 +213,9 @@ impl Model for ControllerModel {
         if !value.is_finite() {
             return Err(format!("input {} = {value} is not finite", v.name));
         }
-        if self.inputs[i] != value {
+        // Bit for bit: -0.0 == 0.0, but a controller may tell them apart (`signum`), so a
+        // zero that changed sign is a new input too.
+        if self.inputs[i].to_bits() != value.to_bits() {
             self.inputs[i] = value;
             self.pending = None;
         }
@@ -271,5 +273,29 @@ impl Model for ControllerModel {
 
     fn restore(&mut self, _snapshot: &Snapshot) -> Result<(), String> {
         Err("a controller FMU cannot restore a state (canGetAndSetFMUstate is false)".into())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An input that turns from -0.0 to 0.0 is taken: the controller reads the sign of a
+    /// zero (`signum`), so the FMU must not keep the old one (it did: the PID FMU then chose
+    /// the other wheel where the sedan's quantised yaw rate read 0.0).
+    #[test]
+    fn a_zero_that_changed_sign_is_a_new_input() {
+        let car = yawlab_vehicle::load_vehicle("sedan").unwrap();
+        let pid = yawlab_controllers::build_copyable("pid", &car, &toml::Table::new()).unwrap();
+        let mut m = ControllerModel::new(pid);
+        let yaw = variables()
+            .iter()
+            .find(|v| v.name == "yaw_rate_radps")
+            .expect("the yaw-rate input")
+            .vr;
+        m.set(yaw, -0.0).unwrap();
+        assert!(m.get(yaw).unwrap().is_sign_negative());
+        m.set(yaw, 0.0).unwrap();
+        assert!(m.get(yaw).unwrap().is_sign_positive());
     }
 }

@@ -162,7 +162,9 @@ impl Plant {
                     return Err(format!("input {} is set after terminate", v.name));
                 }
                 check_range(v, value)?;
-                if self.inputs[i] != value {
+                // Bit for bit, as the controller FMU's inputs: a zero that changed sign
+                // is a new input.
+                if self.inputs[i].to_bits() != value.to_bits() {
                     self.inputs[i] = value;
                     self.outputs = None;
                 }
