@@ -33,6 +33,7 @@ const SEEDS: [u64; 4] = [0, 1, 2, 3];
 /// course, see the mu 0.3 case).
 /// `fewer_cones`: the controllers must hit fewer cones than the passive car.
 /// `seeds`: the production sensors' noise seeds each controller runs at.
+/// Returns the largest peak sideslip of the controlled runs, deg.
 fn check(
     car: &str,
     options: ManeuverOptions,
@@ -40,13 +41,14 @@ fn check(
     slip_margin_deg: f64,
     fewer_cones: bool,
     seeds: &[u64],
-) {
+) -> f64 {
     let v = vehicle(car);
     let label = format!("{car} {:?} km/h mu {:?}", options.speed_kmh, options.mu);
     let m = maneuver("lane_change", &v, options);
     let passive = run(&v, &*m, "none");
     let passive_slip = peak_abs(&passive, "sideslip_rad").to_degrees();
     let passive_cones = metric(&passive.report, "cones hit");
+    let mut worst_slip = 0.0f64;
     eprintln!(
         "{label} none: {:?}, course completed {}, cones {}, peak sideslip {passive_slip:.1} deg",
         passive.ending,
@@ -59,6 +61,7 @@ fn check(
     {
         let r = run_with(&v, &*m, c, SensorModel::production(seed));
         let slip = peak_abs(&r, "sideslip_rad").to_degrees();
+        worst_slip = worst_slip.max(slip);
         let c = format!("{c} (sensor seed {seed})");
         eprintln!(
             "{label} {c}: {:?}, course completed {}, cones {}, peak sideslip {slip:.1} deg, \
@@ -93,6 +96,7 @@ fn check(
             );
         }
     }
+    worst_slip
 }
 
 #[test]
@@ -105,7 +109,7 @@ fn seed_car_on_mu_0_3_at_80_kmh() {
     // controllers leave it with 1.0-1.8 deg, far from a spin (the margin allows more, as
     // earlier tunings turned it further into the course with 4-6 deg). Measured, not a
     // goal: see the README's notes on this case.
-    check("seed_car", options, false, 5.0, false, &[0]);
+    let _ = check("seed_car", options, false, 5.0, false, &[0]);
 }
 
 #[test]
@@ -114,12 +118,16 @@ fn seed_car_at_120_kmh() {
         speed_kmh: Some(120.0),
         ..ManeuverOptions::default()
     };
-    check("seed_car", options, true, 0.3, false, &SEEDS);
+    let worst = check("seed_car", options, true, 0.3, false, &SEEDS);
+    // With the throttle held the controlled car stays well short of the passive car's
+    // 40 deg (6.8-10.5 deg measured over seeds 0-7); with the speed held the LQR reached
+    // 19-51 deg.
+    assert!(worst < 12.0, "peak sideslip {worst} deg");
 }
 
 #[test]
 fn sedan_and_ev_awd_at_80_kmh() {
     for car in ["sedan", "ev_awd"] {
-        check(car, ManeuverOptions::default(), true, 0.3, true, &SEEDS);
+        let _ = check(car, ManeuverOptions::default(), true, 0.3, true, &SEEDS);
     }
 }
