@@ -31,9 +31,10 @@ fn the_fallback_table_is_checked_and_named() {
 
 #[test]
 fn the_configured_fallback_is_the_one_that_acts() {
-    // Five solver iterations are too few for some QPs of a sine with dwell: the fallback
-    // acts there. A fallback with every gain zero asks for no moment, like no fallback.
-    let v = vehicle("sedan");
+    // Five solver iterations are too few for some QPs of the seed car's sine with dwell: the
+    // fallback acts there (the sedan's QPs, since its suspension kinematics, all solve in
+    // five). A fallback with every gain zero asks for no moment, like no fallback.
+    let v = vehicle("seed_car");
     let m = maneuver("sine_with_dwell", &v, ManeuverOptions::default());
     let run = |config: &str| {
         let mut c = yawlab_controllers::build("mpc", &v, &config.parse().unwrap()).unwrap();

@@ -6,12 +6,12 @@
 //! Maneuver (3 s at 1 ms, every preset, from 20 m/s on a split-mu road, mu 1.0 left of
 //! y = 0 and 0.3 right of it, the car straddling the line): a steering sine of 0.8 rad at
 //! the steering wheel for 2 s, braking of the left wheels only from 0.5 s (600 / 300 N*m;
-//! 800 / 400 N*m on `ev_awd`), unequal drive torques. It leaves the linear range on purpose:
-//! the left wheels lock, the car crosses the split line, spins (yaw 2.2 rad seed car, 2.3 rad
-//! sedan, 2.22 rad ev_awd at 3 s) and about comes to a stop. With 600 / 300 N*m the heavier
-//! `ev_awd` (1900 kg, wheel spin inertia 2.0 kg*m^2) locks no wheel and stays near the
-//! linear range (yaw 0.41 rad, still 17 m/s at 3 s; mirrored to 8.6e-15 all the same), so it
-//! brakes a third harder.
+//! 1000 / 500 N*m on `ev_awd`), unequal drive torques. It leaves the linear range on purpose:
+//! the left wheels lock, the car crosses the split line, spins (yaw 2.16 rad seed car, 2.09
+//! rad sedan, 2.34 rad ev_awd at 3 s) and about comes to a stop. With 800 / 400 N*m the
+//! heavier `ev_awd` (1900 kg, wheel spin inertia 2.0 kg*m^2, with its suspension kinematics)
+//! locks no wheel and stays near the linear range
+//! (yaw 0.80 rad, still 15.4 m/s at 3 s), so it brakes two thirds harder.
 //!
 //! Tolerance: 1e-9 relative (absolute for components below 1). Bit-exactness does not hold
 //! and is not asked: the plant sums the four wheels' forces in the order FL, FR, RL, RR, and
@@ -25,10 +25,10 @@ use yawlab_vehicle::{load_vehicle, Road, VehicleInput, FL, FR, RL, RR, STATE_LEN
 const DT_S: f64 = 1e-3;
 
 /// Brake torques of the left wheels (front, rear), N*m: the module documentation's
-/// 600 / 300, a third more on the heavier `ev_awd`.
+/// 600 / 300, two thirds more on the heavier `ev_awd`.
 fn left_brakes(name: &str) -> (f64, f64) {
     match name {
-        "ev_awd" => (800.0, 400.0),
+        "ev_awd" => (1000.0, 500.0),
         _ => (600.0, 300.0),
     }
 }
