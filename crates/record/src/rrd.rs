@@ -2,13 +2,12 @@
 
 use std::path::Path;
 
-use rerun::blueprint::{
+use re_sdk::blueprint::{
     Blueprint, ContainerLike, Horizontal, Spatial2DView, Tabs, TimeSeriesView, Vertical,
 };
-use rerun::{
-    LineStrips2D, Points2D, RecordingStream, RecordingStreamBuilder, Scalars, SeriesLines,
-    TimeColumn,
-};
+use re_sdk::log::TimeColumn;
+use re_sdk::{RecordingStream, RecordingStreamBuilder};
+use re_sdk_types::archetypes::{LineStrips2D, Points2D, Scalars, SeriesLines};
 use yawlab_sim::{Course, Trace};
 
 use crate::{signals, thin, BodyOutline, RecordError, APPLICATION_ID, BODY_RATE_HZ, TIMELINE};
