@@ -7,11 +7,11 @@
 //! y = 0 and 0.3 right of it, the car straddling the line): a steering sine of 0.8 rad at
 //! the steering wheel for 2 s, braking of the left wheels only from 0.5 s (600 / 300 N*m;
 //! 1000 / 500 N*m on `ev_awd`), unequal drive torques. It leaves the linear range on purpose:
-//! the left wheels lock, the car crosses the split line, spins (yaw 2.16 rad seed car, 2.09
-//! rad sedan, 2.34 rad ev_awd at 3 s) and about comes to a stop. With 800 / 400 N*m the
-//! heavier `ev_awd` (1900 kg, wheel spin inertia 2.0 kg*m^2, with its suspension kinematics)
-//! locks no wheel and stays near the linear range
-//! (yaw 0.80 rad, still 15.4 m/s at 3 s), so it brakes two thirds harder.
+//! the left wheels lock, the car crosses the split line, spins (yaw 2.16 rad seed car, 1.91
+//! rad sedan, 2.36 rad ev_awd at 3 s) and slows to 0-7 m/s. With 800 / 400 N*m the heavier
+//! `ev_awd` (1900 kg, wheel spin inertia 2.0 kg*m^2, with its suspension kinematics) locks no
+//! wheel and stays near the linear range (yaw 0.60 rad, still 15.9 m/s at 3 s), so it brakes
+//! two thirds harder.
 //!
 //! Tolerance: 1e-9 relative (absolute for components below 1). Bit-exactness does not hold
 //! and is not asked: the plant sums the four wheels' forces in the order FL, FR, RL, RR, and
