@@ -1,15 +1,15 @@
 //! ISO 3888-1 double lane changes where the passive car loses control, side by side with
 //! each controller: the seed car at 80 km/h on mu 0.3 (it cannot make the course and
 //! understeers off it) and at 120 km/h on a dry road (it spins out of the second lane
-//! change and leaves the course), the sedan and the ev_awd at 80 km/h on a dry road (the
-//! sedan slides off the course, the ev_awd through it, with 36 and 30 deg of sideslip). With a
-//! controller the car never spins; where the passive car slides it slides less (its peak
-//! sideslip is lower); at 120 km/h it stays on the course.
-//! The sedan and the ev_awd hit fewer cones with each controller (7 and 11 passive; at the
-//! sensor seeds 0-3 the sedan 0 with each controller, the ev_awd 0-4; peak sideslip 36.3 /
-//! 29.9 deg passive, 2.5-5.7 controlled). The throttle is held from the first gate (ISO
-//! 3888-1), so the controllers' braking slows the car through the course (to 52-56 km/h at
-//! the last gate). For the seed car cone hits are printed, not asserted: on mu 0.3 the
+//! change and leaves the course), the sedan and the ev_awd at 80 km/h on a dry road (with
+//! their suspension kinematics the sedan slides through the course with 29 deg of sideslip,
+//! the ev_awd spins with 57). With a controller the car never spins; where the passive car
+//! slides it slides less (its peak sideslip is lower); at 120 km/h it stays on the course.
+//! The sedan and the ev_awd hit fewer cones with each controller (6 and 10 passive; at the
+//! sensor seeds 0-3 the sedan 0-1 with each controller, the ev_awd 0 with the PID and the MPC
+//! and 4-5 with the LQR; peak sideslip at most 6.1 deg controlled). The throttle is held from the
+//! first gate (ISO 3888-1), so the controllers' braking slows the car through the course (to
+//! 50-60 km/h at the last gate). For the seed car cone hits are printed, not asserted: on mu 0.3 the
 //! course is beyond the friction at 80 km/h with or without a controller (4-5 cones each),
 //! and at 120 km/h the controlled car stays on the course and hits more cones over the whole
 //! course (10-14) than the passive car did before it left it (8; see the README).

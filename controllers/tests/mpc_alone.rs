@@ -9,7 +9,8 @@
 //! kinematics (compliance and bump steer that understeer), meets both stability criteria but
 //! misses the responsiveness criterion by 1 % (smallest lateral displacement 1.81 m against
 //! 1.83; the passive car 2.17 m; the MPC with its PID fallback the same 1.81 m, the PID alone
-//! 1.84 m). What costs it the displacement is what the lane change needs: with the understeer
+//! 1.84 m). What costs it the displacement is what the lane change needs (measured with the
+//! `maneuver` command and a `--controller-config`, not asserted here): with the understeer
 //! deceleration off (`understeer_decel_gain = 0`) the MPC alone reaches 1.92 m but hits 4
 //! cones in every ISO 3888-1 lane change of seeds 0-3 at 80 km/h on that car (0 with it); a
 //! heading hold that ignores yaw the driver's steering asks for reaches 1.85 m and hits 2.
