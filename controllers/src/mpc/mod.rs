@@ -21,9 +21,10 @@
 //! # The QP
 //!
 //! [`qp`]: move blocking (the inputs may change at `input_blocks` points of the horizon:
-//! the first free step alone, then the rest in equal blocks). Variables: 4 inputs (the
-//! yaw-control force change commanded at each wheel, kN) per block, 6 states per step, one
-//! sideslip slack. Minimise
+//! the first free step alone, then the rest in equal blocks), condensed: the predicted
+//! states are affine in the inputs and are substituted, so the variables are 4 inputs (the
+//! yaw-control force change commanded at each wheel, kN) per block and one sideslip slack.
+//! Minimise
 //!
 //! ```text
 //! sum_k [q_yaw_rate (r_k - r_ref)^2 + q_sideslip (beta_k - beta_ref)^2 + r_force |u_k|^2]
@@ -40,16 +41,17 @@
 //! down its lane; with `steer`, once an intervention begins, the integral of the whole
 //! error until the heading is back within [`HEADING_SETTLED_RAD`], since steering costs no
 //! deceleration) and
-//! moved toward the measured yaw rate by the deadband) subject to the dynamics (equalities), hard
+//! moved toward the measured yaw rate by the deadband) subject to the dynamics (substituted), hard
 //! limits on each input (the actuator and `mu Fz` friction limits of
 //! [`crate::allocation::Allocator::force_bounds`]; the understeer braking comes on top, the
 //! allocation keeping the sum within the limits, so the yaw control cannot undo it) and
 //! the soft sideslip bound `|beta_k| <= atan(0.02 mu g) + s` at every step, `s >= 0`. The understeer braking ([`crate::core::Core::understeer_forces_n`])
 //! enters the prediction as a known part of every wheel's command.
 //!
-//! The problem is built once ([`Mpc::new`]) and updated in place every step (`update_q`,
-//! `update_A`, `update_b`; `P` is constant), with presolve off and structural zeros kept as
-//! clarabel requires for updates. Clarabel has no warm start: each solve starts cold. The
+//! The problem is built once ([`Mpc::new`], with the model of the car driving straight, as
+//! the solver scales the problem from the matrices it is set up with) and updated in place
+//! every step (`update_P`, `update_A`, `update_b`, `update_q`), with presolve off and
+//! structural zeros kept as clarabel requires for updates. Clarabel has no warm start: each solve starts cold. The
 //! solver's own `time_limit` would count set-up and earlier solves, so the budget is
 //! deterministic instead: `max_iter` iterations. Solves longer than the control period are
 //! counted, not acted upon (acting on wall time would make runs irreproducible).
@@ -74,7 +76,7 @@ pub mod qp;
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
 use nalgebra::SVector;
 use yawlab_sim::{
@@ -87,7 +89,7 @@ use crate::estimator::Estimate;
 use crate::pid::Pid;
 use model::NW as NU;
 use model::{OperatingPoint, NX};
-use qp::{build_a, build_p, Layout, Slots, Weights, STEER};
+use qp::{build_a, build_p, Layout, Prediction, Weights, STEER};
 
 /// The MPC's own parameters (after [`crate::core::COMMON_PARAMS`]).
 pub const PARAMS: [ParamSpec; 19] = [
@@ -161,10 +163,15 @@ pub struct Mpc {
     brake_cost: f64,
     extrapolate: bool,
     solver: DefaultSolver<f64>,
+    /// The cost matrix (its constant part in `p0`, the states' terms added each step).
+    p: CscMatrix<f64>,
+    p0: Vec<f64>,
     a: CscMatrix<f64>,
     q: Vec<f64>,
     b: Vec<f64>,
-    slots: Slots,
+    /// Where the sideslip rows' input entries sit in `a` ([`build_a`]).
+    slots: Vec<[usize; 2]>,
+    prediction: Prediction,
     /// Largest steering addition, rad, and its rate, rad/s.
     steer_limits: (f64, f64),
     r_steer_rate: f64,
@@ -232,8 +239,43 @@ impl Mpc {
             p.integer("input_blocks"),
             p.flag("steer"),
         );
-        let pm = build_p(&layout, &w);
-        let (a, slots) = build_a(&layout);
+        // Each wheel's actuator: its own motor where the controller uses it, else the brake.
+        let car = &core.car;
+        let motors = core.allocator.actuators != crate::allocation::Actuators::Brakes;
+        let time_constant_s: [f64; NU] = std::array::from_fn(|i| {
+            if motors && car.actuators[i].motor_max_nm.is_some() {
+                car.motor_time_constant_s
+            } else {
+                car.brake_time_constant_s
+            }
+        });
+        // The solver scales the problem once, at set-up, from the matrices it is given
+        // (updates reuse that scaling): set it up with the model of the car driving
+        // straight at 80 km/h, so the scaling fits the matrices it will see.
+        let p0 = build_p(&layout, &w);
+        let (mut a, slots) = build_a(&layout);
+        let mut pm = p0.clone();
+        let mut prediction = Prediction::new(&layout);
+        {
+            let nominal = OperatingPoint {
+                vx_mps: 22.0,
+                sideslip_rad: 0.0,
+                yaw_rate_radps: 0.0,
+                road_wheel_angle_rad: 0.0,
+                wheel_load_n: car.static_load_n,
+                mu: 1.0,
+                driver_force_n: [0.0; NU],
+                applied_kn: [0.0; NU],
+                known_kn: [0.0; NU],
+                time_constant_s,
+                kappa_max: core.allocator.limiter.slip_limit,
+                lateral_acceleration_mps2: 0.0,
+            };
+            let m = model::discretise(&model::continuous(car, &nominal), core.dt_s);
+            prediction.fill(&layout, &m.ad, &m.bd, &m.bd_steer, |_| m.cd);
+            prediction.constraint_entries(&layout, &slots, &mut a);
+            prediction.cost_matrix(&layout, &p0.nzval, w.q_sideslip, w.q_yaw_rate, &mut pm);
+        }
         let q = vec![0.0; a.n];
         let mut b = vec![0.0; a.m];
         // Finite placeholders: bounds 0 (all inputs at 0), sideslip bound 0.1.
@@ -246,25 +288,12 @@ impl Mpc {
             .max_iter(p.integer("max_iter") as u32)
             .build()
             .map_err(|e| format!("solver settings: {e:?}"))?;
-        let cones = [
-            ZeroConeT(layout.row_bounds()),
-            NonnegativeConeT(layout.rows() - layout.row_bounds()),
-        ];
+        let cones = [NonnegativeConeT(layout.rows())];
         let solver = DefaultSolver::new(&pm, &q, &a, &b, &cones, settings)
             .map_err(|e| format!("cannot set up the QP: {e:?}"))?;
         if !solver.is_data_update_allowed() {
             return Err("the QP cannot be updated in place".into());
         }
-        // Each wheel's actuator: its own motor where the controller uses it, else the brake.
-        let car = &core.car;
-        let motors = core.allocator.actuators != crate::allocation::Actuators::Brakes;
-        let time_constant_s: [f64; NU] = std::array::from_fn(|i| {
-            if motors && car.actuators[i].motor_max_nm.is_some() {
-                car.motor_time_constant_s
-            } else {
-                car.brake_time_constant_s
-            }
-        });
         let dt = core.dt_s;
         let lag_decay =
             time_constant_s.map(|tau| (-dt / tau.max(model::MIN_TIME_CONSTANT_S)).exp());
@@ -280,10 +309,13 @@ impl Mpc {
             brake_cost: p.number("brake_cost"),
             extrapolate: p.word("steering") == "extrapolated",
             solver,
+            p0: p0.nzval,
+            p: pm,
             a,
             q,
             b,
             slots,
+            prediction,
             steer_limits: (
                 p.number("steer_max_deg").to_radians(),
                 p.number("steer_rate_degps").to_radians(),
@@ -364,27 +396,7 @@ impl Mpc {
             _ => 0.0,
         };
         self.last_delta = Some((s.time_s, delta0));
-        // A: -Ad and -Bd at their slots.
-        for k in 0..n {
-            for j in 0..NX {
-                if k >= 1 {
-                    for jj in 0..NX {
-                        self.a.nzval[self.slots.ad[k][j * NX + jj]] = -m.ad[(j, jj)];
-                    }
-                }
-                if k >= delay {
-                    let nu = self.layout.nu;
-                    for i in 0..NU {
-                        self.a.nzval[self.slots.bd[k][j * nu + i]] = -m.bd[(j, i)];
-                    }
-                    if self.layout.steers() {
-                        self.a.nzval[self.slots.bd[k][j * nu + STEER]] = -m.bd_steer[j];
-                    }
-                }
-            }
-        }
-        // b: dynamics (the initial state and, within the delay, the commands sent), bounds,
-        // sideslip.
+        // The prediction from the initial state (and, within the delay, the commands sent).
         let mut x0 = SVector::<f64, NX>::zeros();
         x0[0] = e.sideslip_rad;
         x0[1] = s.yaw_rate_radps;
@@ -392,28 +404,30 @@ impl Mpc {
             x0[2 + i] = op.applied_kn[i];
         }
         let ax0 = m.ad * x0;
-        for k in 0..n {
+        // The steering addition is an input about the one applied now (the operating
+        // point's road-wheel angle includes it).
+        let steer_now = self.actuation.steer_sent_rad[0];
+        let actuation = &self.actuation;
+        let steers = self.layout.steers();
+        let constant = |k: usize| {
             // The driver's road-wheel angle at step k, from the measurement's instant.
             let d = rate * dt * k as f64;
             let mut c = m.cd + m.bd_delta * d;
-            // The steering addition is an input about the one applied now (the operating
-            // point's road-wheel angle includes it).
-            let steer_now = self.actuation.steer_sent_rad[0];
             if k < delay {
-                let sent = self.actuation.sent_kn[delay - 1 - k];
+                let sent = actuation.sent_kn[delay - 1 - k];
                 let extra: SVector<f64, NU> = SVector::from_fn(|i, _| sent[i] - known_kn[i]);
                 c += m.bd * extra;
-                c += m.bd_steer * (self.actuation.steer_sent_rad[delay - 1 - k] - steer_now);
-            } else if self.layout.steers() {
+                c += m.bd_steer * (actuation.steer_sent_rad[delay - 1 - k] - steer_now);
+            } else if steers {
                 c -= m.bd_steer * steer_now;
             }
             if k == 0 {
                 c += ax0;
             }
-            for j in 0..NX {
-                self.b[NX * k + j] = c[j];
-            }
-        }
+            c
+        };
+        self.prediction
+            .fill(&self.layout, &m.ad, &m.bd, &m.bd_steer, constant);
         let effective = self.core.car.effective_request(driver);
         let bounds = self.core.allocator.force_bounds(&effective, e);
         // The inputs' room: the wheel's limits (the understeer braking comes on top, and
@@ -451,7 +465,16 @@ impl Mpc {
                 }
             }
         }
-        self.b[l.row_sideslip()..l.rows() - 1].fill(r.sideslip_bound_rad);
+        // The sideslip rows: |beta_k| <= bound + s with beta_k = G_k v + h_k.
+        let inputs = l.inputs();
+        let pr = &self.prediction;
+        for k in 1..=n {
+            let row = l.row_sideslip() + 2 * (k - 1);
+            let h = pr.free[k - 1].0;
+            self.b[row] = r.sideslip_bound_rad - h;
+            self.b[row + 1] = r.sideslip_bound_rad + h;
+        }
+        pr.constraint_entries(l, &self.slots, &mut self.a);
         // q: tracking targets, the last yaw-control command for the rate term, the slack.
         let car = &self.core.car;
         for j in 0..l.blocks() {
@@ -483,16 +506,29 @@ impl Mpc {
         }
         let mut trajectory = std::mem::take(&mut self.reference);
         self.core.reference_trajectory(e, rate, n, &mut trajectory);
+        // The states' cost, q_b (beta_k - beta_ref)^2 + q_r (r_k - target)^2 with the
+        // predicted states affine in the inputs: its quadratic part into P, its linear part
+        // into q.
+        pr.cost_matrix(l, &self.p0, self.q_sideslip, self.q_yaw_rate, &mut self.p);
+        let (qb, qr) = (self.q_sideslip, self.q_yaw_rate);
         for (k, (beta_ref, r_ref)) in (1..=n).zip(trajectory.iter().copied()) {
             // The deadband: the target is the reference moved toward the measured yaw rate
             // by the deadband (as the PID and LQR see their errors).
             let gap = r_ref - self.heading_gain * self.heading_err_rad - s.yaw_rate_radps;
             let target = s.yaw_rate_radps + gap.signum() * (gap.abs() - r.deadband_radps).max(0.0);
-            self.q[l.col_x(k, 0)] = -2.0 * self.q_sideslip * beta_ref;
-            self.q[l.col_x(k, 1)] = -2.0 * self.q_yaw_rate * target;
+            let (hb, hr) = pr.free[k - 1];
+            let gb = &pr.sideslip[(k - 1) * inputs..k * inputs];
+            let gr = &pr.yaw_rate[(k - 1) * inputs..k * inputs];
+            let active = l.active(k);
+            for c in 0..active {
+                self.q[c] += 2.0 * qb * (hb - beta_ref) * gb[c] + 2.0 * qr * (hr - target) * gr[c];
+            }
         }
         self.reference = trajectory;
         self.q[l.col_s()] = self.slack_linear;
+        self.solver
+            .update_P(&self.p)
+            .map_err(|e| format!("update_P: {e:?}"))?;
         self.solver
             .update_A(&self.a)
             .map_err(|e| format!("update_A: {e:?}"))?;

@@ -1,14 +1,22 @@
-//! The MPC's QP: where each variable and constraint sits, and the constant matrices.
+//! The MPC's QP, condensed: the states are eliminated, the inputs are the variables.
 //!
-//! Variables `z = [v_0 .. v_{B-1}, x_1 .. x_N, s]`: the four wheels' inputs per input block
-//! (move blocking), and with integrated steering a fifth, the front steering addition;
-//! [`NX`] states per step, one sideslip slack. Rows: the dynamics (equalities, `NX` per
-//! step), then two bounds per input and block, with steering two rate rows per block after
-//! the first, two sideslip rows per step and `s >= 0` (nonnegative cone). The first `delay` steps of the horizon carry no free input:
-//! the commands already sent act there (the measurement is that much older than the
-//! command).
+//! Variables `z = [v_0 .. v_{B-1}, s]`: the four wheels' inputs per input block (move
+//! blocking), and with integrated steering a fifth, the front steering addition; one
+//! sideslip slack. The linearised model is the same at every step of the horizon, so each
+//! predicted state is affine in the inputs, `x_k = X_k v + h_k` ([`Prediction`]): the
+//! dynamics are no rows of the QP, and only the sideslip and yaw rate of each step (what
+//! the cost and the sideslip bound see) are kept. Rows (all `A z <= b`, nonnegative cone):
+//! two bounds per input and block, with steering two rate rows per block after the first,
+//! two sideslip rows per step and `s >= 0`. The first `delay` steps of the horizon carry no
+//! free input: the commands already sent act there (the measurement is that much older than
+//! the command).
+//!
+//! The condensed QP has the sparse one's minimiser (the same cost and constraints with the
+//! states substituted): `nu B + 1` variables and `2 nu B + 2 (B - 1) + 2 N + 1` rows instead
+//! of `nu B + NX N + 1` and `NX N` more rows, which is what makes a solve fast.
 
 use clarabel::algebra::CscMatrix;
+use nalgebra::{SMatrix, SVector};
 
 use super::model::{NW, NX};
 
@@ -16,16 +24,6 @@ use super::model::{NW, NX};
 pub const NU_MAX: usize = NW + 1;
 /// Index of the steering input within a block.
 pub const STEER: usize = NW;
-
-/// Where the model's entries sit in the constraint matrix's nonzeros.
-#[derive(Clone, Debug)]
-pub struct Slots {
-    /// For each step k >= 1, the nonzero indices of -Ad (row-major).
-    pub ad: Vec<[usize; NX * NX]>,
-    /// For each step k >= delay, the nonzero indices of -Bd (row-major, `nu` inputs per
-    /// row); unused before.
-    pub bd: Vec<[usize; NX * NU_MAX]>,
-}
 
 /// The QP's layout: horizon, delay, input blocks, and where each variable and row is.
 #[derive(Clone, Debug)]
@@ -90,14 +88,20 @@ impl Layout {
         self.nu * j + i
     }
 
-    /// Column of state c at step k (1..=n).
-    pub fn col_x(&self, k: usize, c: usize) -> usize {
-        self.nu * self.blocks() + NX * (k - 1) + c
+    /// Number of inputs (all blocks).
+    pub fn inputs(&self) -> usize {
+        self.nu * self.blocks()
+    }
+
+    /// Inputs the state at step k (1..=n) depends on: those of the blocks that start before
+    /// k, the first `active(k)` columns.
+    pub fn active(&self, k: usize) -> usize {
+        self.nu * self.block_start.partition_point(|s| *s < k)
     }
 
     /// Column of the sideslip slack.
     pub fn col_s(&self) -> usize {
-        self.nu * self.blocks() + NX * self.n
+        self.inputs()
     }
 
     /// Number of variables.
@@ -105,17 +109,17 @@ impl Layout {
         self.col_s() + 1
     }
 
-    /// First row of the input bounds (after the dynamics rows).
+    /// First row of the input bounds.
     pub fn row_bounds(&self) -> usize {
-        NX * self.n
+        0
     }
 
     /// First row of the steering rate rows (two per block after the first).
     pub fn row_steer_rate(&self) -> usize {
-        self.row_bounds() + 2 * self.nu * self.blocks()
+        self.row_bounds() + 2 * self.inputs()
     }
 
-    /// First row of the sideslip rows.
+    /// First row of the sideslip rows (two per step).
     pub fn row_sideslip(&self) -> usize {
         let rate_rows = if self.steers() {
             2 * (self.blocks() - 1)
@@ -128,6 +132,13 @@ impl Layout {
     /// Number of rows.
     pub fn rows(&self) -> usize {
         self.row_sideslip() + 2 * self.n + 1
+    }
+
+    /// Index of the cost matrix's entry (r, c), r <= c, among its nonzeros (the upper
+    /// triangle is dense, column after column).
+    pub fn p_at(&self, r: usize, c: usize) -> usize {
+        debug_assert!(r <= c && c < self.cols());
+        c * (c + 1) / 2 + r
     }
 }
 
@@ -153,31 +164,12 @@ pub fn csc(rows: usize, cols: usize, t: &[(usize, usize, f64)]) -> (CscMatrix<f6
     (CscMatrix::new(rows, cols, colptr, rowval, nzval), position)
 }
 
-/// The constraint matrix's pattern with its model slots.
-pub fn build_a(l: &Layout) -> (CscMatrix<f64>, Slots) {
-    let n = l.n;
+/// The constraint matrix's pattern, and for each step k (1..=n) and input c below
+/// `active(k)` the nonzero indices of its two sideslip rows' entries, at
+/// `[(k - 1) * inputs + c]`.
+pub fn build_a(l: &Layout) -> (CscMatrix<f64>, Vec<[usize; 2]>) {
     let mut t: Vec<(usize, usize, f64)> = Vec::new();
-    let mut ad_at = vec![[0usize; NX * NX]; n];
     let nu = l.nu;
-    let mut bd_at = vec![[0usize; NX * NU_MAX]; n];
-    for k in 0..n {
-        for j in 0..NX {
-            let row = NX * k + j;
-            t.push((row, l.col_x(k + 1, j), 1.0));
-            if k >= 1 {
-                for jj in 0..NX {
-                    ad_at[k][j * NX + jj] = t.len();
-                    t.push((row, l.col_x(k, jj), 0.0));
-                }
-            }
-            if let Some(block) = l.block_of(k) {
-                for i in 0..nu {
-                    bd_at[k][j * nu + i] = t.len();
-                    t.push((row, l.col_u(block, i), 0.0));
-                }
-            }
-        }
-    }
     for j in 0..l.blocks() {
         for i in 0..nu {
             let row = l.row_bounds() + 2 * (nu * j + i);
@@ -195,19 +187,30 @@ pub fn build_a(l: &Layout) -> (CscMatrix<f64>, Slots) {
             t.push((row + 1, l.col_u(j - 1, STEER), 1.0));
         }
     }
-    for k in 1..=n {
+    let inputs = l.inputs();
+    let mut at = vec![[usize::MAX; 2]; l.n * inputs];
+    for k in 1..=l.n {
         let row = l.row_sideslip() + 2 * (k - 1);
-        t.push((row, l.col_x(k, 0), 1.0));
+        for c in 0..l.active(k) {
+            at[(k - 1) * inputs + c] = [t.len(), t.len() + 1];
+            t.push((row, c, 0.0));
+            t.push((row + 1, c, 0.0));
+        }
         t.push((row, l.col_s(), -1.0));
-        t.push((row + 1, l.col_x(k, 0), -1.0));
         t.push((row + 1, l.col_s(), -1.0));
     }
     t.push((l.rows() - 1, l.col_s(), -1.0));
     let (a, position) = csc(l.rows(), l.cols(), &t);
-    let slots = Slots {
-        ad: ad_at.iter().map(|s| s.map(|i| position[i])).collect(),
-        bd: bd_at.iter().map(|s| s.map(|i| position[i])).collect(),
-    };
+    let slots = at
+        .iter()
+        .map(|s| {
+            if s[0] == usize::MAX {
+                *s
+            } else {
+                s.map(|i| position[i])
+            }
+        })
+        .collect();
     (a, slots)
 }
 
@@ -230,9 +233,18 @@ pub struct Weights {
     pub slack_quadratic: f64,
 }
 
-/// The constant cost matrix (upper triangle).
+/// The cost matrix's pattern (the dense upper triangle) with its constant part: the inputs'
+/// size and rate terms and the slack's (the states' terms are added every step, [`Qp::p`]).
 pub fn build_p(l: &Layout, w: &Weights) -> CscMatrix<f64> {
-    let mut t: Vec<(usize, usize, f64)> = Vec::new();
+    let cols = l.cols();
+    let mut t: Vec<(usize, usize, f64)> = Vec::with_capacity(cols * (cols + 1) / 2);
+    for c in 0..cols {
+        for r in 0..=c {
+            t.push((r, c, 0.0));
+        }
+    }
+    let (mut p, position) = csc(cols, cols, &t);
+    debug_assert!(position.iter().enumerate().all(|(i, p)| i == *p));
     let b = l.blocks();
     for j in 0..b {
         for i in 0..l.nu {
@@ -246,18 +258,111 @@ pub fn build_p(l: &Layout, w: &Weights) -> CscMatrix<f64> {
             // against the next one.
             let rate_terms = if j + 1 < b { 2.0 } else { 1.0 };
             let own = size * l.block_len(j) as f64;
-            t.push((c, c, 2.0 * own + 2.0 * rate * rate_terms));
+            p.nzval[l.p_at(c, c)] = 2.0 * own + 2.0 * rate * rate_terms;
             if j >= 1 {
-                t.push((l.col_u(j - 1, i), c, -2.0 * rate));
+                p.nzval[l.p_at(l.col_u(j - 1, i), c)] = -2.0 * rate;
             }
         }
     }
-    for k in 1..=l.n {
-        t.push((l.col_x(k, 0), l.col_x(k, 0), 2.0 * w.q_sideslip));
-        t.push((l.col_x(k, 1), l.col_x(k, 1), 2.0 * w.q_yaw_rate));
+    p.nzval[l.p_at(l.col_s(), l.col_s())] = 2.0 * w.slack_quadratic;
+    p
+}
+
+/// The predicted sideslip and yaw rate of every step as affine functions of the inputs.
+#[derive(Clone, Debug)]
+pub struct Prediction {
+    /// `[(k - 1) * inputs + c]`: d(sideslip at step k)/d(input c), rad per input unit.
+    pub sideslip: Vec<f64>,
+    /// `[(k - 1) * inputs + c]`: d(yaw rate at step k)/d(input c), rad/s per input unit.
+    pub yaw_rate: Vec<f64>,
+    /// `[k - 1]`: sideslip (rad) and yaw rate (rad/s) at step k with every input zero.
+    pub free: Vec<(f64, f64)>,
+}
+
+impl Prediction {
+    /// Room for the layout's horizon and inputs.
+    pub fn new(l: &Layout) -> Self {
+        Self {
+            sideslip: vec![0.0; l.n * l.inputs()],
+            yaw_rate: vec![0.0; l.n * l.inputs()],
+            free: vec![(0.0, 0.0); l.n],
+        }
     }
-    t.push((l.col_s(), l.col_s(), 2.0 * w.slack_quadratic));
-    csc(l.cols(), l.cols(), &t).0
+
+    /// The prediction of `x_{k+1} = ad x_k + [bd | bd_steer] u_k + c_k` (`u_k` the input of
+    /// step k's block, none within the delay), with `c(k)` the constant term of step k
+    /// (the initial state's share included in `c(0)`, as `ad x_0`).
+    pub fn fill(
+        &mut self,
+        l: &Layout,
+        ad: &SMatrix<f64, NX, NX>,
+        bd: &SMatrix<f64, NX, NW>,
+        bd_steer: &SVector<f64, NX>,
+        c: impl Fn(usize) -> SVector<f64, NX>,
+    ) {
+        let inputs = l.inputs();
+        // Each input's effect, column by column: nothing until its block starts, then its
+        // column of the input matrix at every step of the block, carried on by ad.
+        for j in 0..l.blocks() {
+            let start = l.block_start[j];
+            let end = start + l.block_len(j);
+            for i in 0..l.nu {
+                let col = l.col_u(j, i);
+                let b: SVector<f64, NX> = if i == STEER {
+                    *bd_steer
+                } else {
+                    bd.column(i).into_owned()
+                };
+                let mut x = SVector::<f64, NX>::zeros();
+                for k in start..l.n {
+                    x = ad * x;
+                    if k < end {
+                        x += b;
+                    }
+                    self.sideslip[k * inputs + col] = x[0];
+                    self.yaw_rate[k * inputs + col] = x[1];
+                }
+            }
+        }
+        let mut x = SVector::<f64, NX>::zeros();
+        for k in 0..l.n {
+            x = if k == 0 { c(0) } else { ad * x + c(k) };
+            self.free[k] = (x[0], x[1]);
+        }
+    }
+}
+
+impl Prediction {
+    /// The sideslip rows' entries of the constraint matrix `a` (at `slots`, [`build_a`]).
+    pub fn constraint_entries(&self, l: &Layout, slots: &[[usize; 2]], a: &mut CscMatrix<f64>) {
+        let inputs = l.inputs();
+        for k in 1..=l.n {
+            for c in 0..l.active(k) {
+                let [plus, minus] = slots[(k - 1) * inputs + c];
+                let g = self.sideslip[(k - 1) * inputs + c];
+                a.nzval[plus] = g;
+                a.nzval[minus] = -g;
+            }
+        }
+    }
+
+    /// The cost matrix: its constant part `p0` (the nonzeros of [`build_p`]) and the
+    /// quadratic part of the states' cost, `sum_k q_b beta_k^2 + q_r r_k^2` (1/rad^2,
+    /// 1/(rad/s)^2).
+    pub fn cost_matrix(&self, l: &Layout, p0: &[f64], q_b: f64, q_r: f64, p: &mut CscMatrix<f64>) {
+        p.nzval.copy_from_slice(p0);
+        let inputs = l.inputs();
+        for k in 1..=l.n {
+            let gb = &self.sideslip[(k - 1) * inputs..k * inputs];
+            let gr = &self.yaw_rate[(k - 1) * inputs..k * inputs];
+            for c in 0..l.active(k) {
+                let column = &mut p.nzval[l.p_at(0, c)..=l.p_at(c, c)];
+                for (rr, entry) in column.iter_mut().enumerate() {
+                    *entry += 2.0 * (q_b * gb[rr] * gb[c] + q_r * gr[rr] * gr[c]);
+                }
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -272,13 +377,77 @@ mod tests {
         assert_eq!(l.block_of(1), Some(0));
         assert_eq!(l.block_of(19), Some(3));
         assert_eq!((0..l.blocks()).map(|j| l.block_len(j)).sum::<usize>(), 19);
+        // x_1 is the delay's (no input yet), x_2 sees the first block, x_9 the third.
+        assert_eq!((l.active(1), l.active(2), l.active(9)), (0, 4, 12));
         let l = Layout::new(20, 0, 4, true);
         assert_eq!(l.block_start[0], 0);
         assert_eq!((0..l.blocks()).map(|j| l.block_len(j)).sum::<usize>(), 20);
         // The steering input after the wheels', its rate rows before the sideslip rows.
         assert_eq!((l.nu, l.col_u(1, STEER)), (5, 9));
         assert_eq!(l.row_sideslip() - l.row_steer_rate(), 2 * (l.blocks() - 1));
-        let (a, _) = build_a(&l);
+        let (a, slots) = build_a(&l);
         assert_eq!((a.m, a.n), (l.rows(), l.cols()));
+        assert_eq!(slots.len(), l.n * l.inputs());
+        let p = build_p(&l, &weights());
+        assert_eq!(p.nzval.len(), l.cols() * (l.cols() + 1) / 2);
+    }
+
+    fn weights() -> Weights {
+        Weights {
+            q_yaw_rate: 400.0,
+            q_sideslip: 100.0,
+            r_force: 0.2,
+            r_rate: 0.02,
+            r_steer: 5000.0,
+            r_steer_rate: 1000.0,
+            slack_quadratic: 1e5,
+        }
+    }
+
+    #[test]
+    fn the_prediction_is_the_simulated_model() {
+        // An arbitrary stable model: the condensed prediction against stepping the model
+        // with some inputs, 1e-12 apart.
+        let l = Layout::new(12, 2, 4, true);
+        let ad = SMatrix::<f64, NX, NX>::from_fn(|r, c| {
+            if r == c {
+                0.9
+            } else {
+                0.03 * ((r * 7 + c * 3) % 5) as f64 - 0.05
+            }
+        });
+        let bd = SMatrix::<f64, NX, NW>::from_fn(|r, c| 0.1 * (r as f64 - c as f64));
+        let bd_steer = SVector::<f64, NX>::from_fn(|r, _| 0.2 - 0.05 * r as f64);
+        let c = |k: usize| SVector::<f64, NX>::from_fn(|r, _| 0.01 * (k + r) as f64);
+        let mut p = Prediction::new(&l);
+        p.fill(&l, &ad, &bd, &bd_steer, c);
+        let v: Vec<f64> = (0..l.inputs()).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut x = SVector::<f64, NX>::zeros();
+        for k in 0..l.n {
+            x = ad * x + c(k);
+            if let Some(j) = l.block_of(k) {
+                for i in 0..l.nu {
+                    let b: SVector<f64, NX> = if i == STEER {
+                        bd_steer
+                    } else {
+                        bd.column(i).into_owned()
+                    };
+                    x += b * v[l.col_u(j, i)];
+                }
+            }
+            let row = |g: &[f64]| -> f64 {
+                (0..l.inputs())
+                    .map(|c| g[k * l.inputs() + c] * v[c])
+                    .sum::<f64>()
+            };
+            let beta = p.free[k].0 + row(&p.sideslip);
+            let r = p.free[k].1 + row(&p.yaw_rate);
+            assert!((beta - x[0]).abs() < 1e-12, "step {k}: {beta} {}", x[0]);
+            assert!((r - x[1]).abs() < 1e-12, "step {k}: {r} {}", x[1]);
+            // No input acts before its block starts.
+            for c in l.active(k + 1)..l.inputs() {
+                assert_eq!(p.sideslip[k * l.inputs() + c], 0.0);
+            }
+        }
     }
 }
