@@ -703,16 +703,20 @@ impl Controller for Mpc {
             Ok(b) => b,
             Err(_) => return self.fallback(pid_mz, s, driver, &e, &r, known_kn),
         };
+        // Timed here: clarabel's own `solve_time` also counts its set-up and the
+        // post-processing of every earlier solve.
+        let started = std::time::Instant::now();
         self.solver.solve();
+        let solve_time_s = started.elapsed().as_secs_f64();
         let sol = &self.solver.solution;
         self.tally.solves += 1;
         self.tally.iterations.push(sol.iterations);
-        self.tally.times_s.push(sol.solve_time);
-        if sol.solve_time > self.core.dt_s {
+        self.tally.times_s.push(solve_time_s);
+        if solve_time_s > self.core.dt_s {
             self.tally.over_period += 1;
         }
         self.core.telemetry.solver_iterations = sol.iterations as f64;
-        self.core.telemetry.solver_time_s = sol.solve_time;
+        self.core.telemetry.solver_time_s = solve_time_s;
         let status = sol.status;
         let u: [f64; NU] = std::array::from_fn(|i| sol.x[self.layout.col_u(0, i)]);
         let sol_steer = if self.layout.steers() {

@@ -289,7 +289,9 @@ impl<V: Borrow<Vehicle>, M: ManeuverRef> Episode<V, M> {
     /// simulated time, s.
     pub fn finish(self) -> (Trace, Ending, f64) {
         let t = self.state.time_s;
-        (self.trace, self.ending.unwrap_or(Ending::Completed), t)
+        let mut trace = self.trace;
+        trace.flush();
+        (trace, self.ending.unwrap_or(Ending::Completed), t)
     }
 
     /// The driver's request for the current step; at a control instant also the sensors'

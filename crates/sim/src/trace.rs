@@ -1,6 +1,7 @@
 //! The record of a run: every channel at every recorded sample, as columns.
 
 use std::io::Write;
+use std::sync::OnceLock;
 
 use yawlab_vehicle::{Corner, VehicleInput, VehicleOutputs};
 
@@ -99,30 +100,44 @@ pub struct SampleExtras {
 
 /// A run's channels as columns of equal length.
 ///
-/// The columns share one block of memory, column k at `k * capacity` (so a sample is stored
-/// with one length and one capacity check, not one per channel); it grows by doubling.
+/// The columns share one block of memory, column k at `k * capacity`; it grows by doubling.
+/// A sample is first staged as a row, and every [`BLOCK`] samples the staged rows move into
+/// the columns together: a column store per channel and sample touches as many pages as
+/// there are channels, a block's move touches them once for [`BLOCK`] samples. A read while
+/// rows are staged copies the columns with them once (until the next push); a finished run
+/// ([`Trace::flush`]) reads the columns directly.
 #[derive(Clone, Debug)]
 pub struct Trace {
     names: Vec<String>,
-    /// Column k in `data[k * capacity..k * capacity + len]`.
+    /// Column k in `data[k * capacity..k * capacity + flushed]`.
     data: Vec<f64>,
     /// Samples each column has room for.
     capacity: usize,
-    /// Samples recorded.
-    len: usize,
+    /// Samples in the columns.
+    flushed: usize,
+    /// Up to [`BLOCK`] samples not yet in the columns, row after row.
+    staged: Vec<f64>,
+    /// Samples staged.
+    staged_len: usize,
+    /// The columns with the staged samples, column k at `k * len`: made by a read while
+    /// samples are staged, dropped by the next push.
+    view: OnceLock<Vec<f64>>,
 }
 
 impl PartialEq for Trace {
     /// The same channels with the same samples (whatever room either has).
     fn eq(&self, other: &Self) -> bool {
         self.names == other.names
-            && self.len == other.len
+            && self.len() == other.len()
             && (0..self.names.len()).all(|k| self.column_at(k) == other.column_at(k))
     }
 }
 
 /// Samples a trace that grows makes room for at least.
 const MIN_GROWTH: usize = 1024;
+
+/// Samples staged as rows before they move into the columns.
+pub const BLOCK: usize = 16;
 
 impl Default for Trace {
     fn default() -> Self {
@@ -142,27 +157,69 @@ impl Trace {
         let names = channel_names();
         Self {
             data: vec![0.0; names.len() * samples],
+            staged: vec![0.0; names.len() * BLOCK],
             names,
             capacity: samples,
-            len: 0,
+            flushed: 0,
+            staged_len: 0,
+            view: OnceLock::new(),
         }
     }
 
     /// Column k.
     fn column_at(&self, k: usize) -> &[f64] {
-        let start = k * self.capacity;
-        &self.data[start..start + self.len]
+        if self.staged_len == 0 {
+            let start = k * self.capacity;
+            return &self.data[start..start + self.flushed];
+        }
+        let len = self.len();
+        let view = self.view.get_or_init(|| {
+            let mut view = vec![0.0; self.names.len() * len];
+            let channels = self.names.len();
+            for (c, column) in view.chunks_exact_mut(len).enumerate() {
+                let start = c * self.capacity;
+                column[..self.flushed].copy_from_slice(&self.data[start..start + self.flushed]);
+                for (j, v) in column[self.flushed..].iter_mut().enumerate() {
+                    *v = self.staged[j * channels + c];
+                }
+            }
+            view
+        });
+        &view[k * len..(k + 1) * len]
     }
 
-    /// Room for at least one more sample: twice as much (and at least [`MIN_GROWTH`]).
+    /// Room for at least one more block: twice as much (and at least [`MIN_GROWTH`]).
     fn grow(&mut self) {
         let capacity = (2 * self.capacity).max(MIN_GROWTH);
         let mut data = vec![0.0; self.names.len() * capacity];
         for k in 0..self.names.len() {
-            data[k * capacity..k * capacity + self.len].copy_from_slice(self.column_at(k));
+            let start = k * self.capacity;
+            data[k * capacity..k * capacity + self.flushed]
+                .copy_from_slice(&self.data[start..start + self.flushed]);
         }
         self.data = data;
         self.capacity = capacity;
+    }
+
+    /// Move the staged samples into the columns (a run does this when it ends, so reading
+    /// its trace copies nothing).
+    pub fn flush(&mut self) {
+        if self.staged_len == 0 {
+            return;
+        }
+        while self.flushed + self.staged_len > self.capacity {
+            self.grow();
+        }
+        let channels = self.names.len();
+        let (at, n) = (self.flushed, self.staged_len);
+        for (c, column) in self.data.chunks_exact_mut(self.capacity).enumerate() {
+            for (j, v) in column[at..at + n].iter_mut().enumerate() {
+                *v = self.staged[j * channels + c];
+            }
+        }
+        self.flushed += n;
+        self.staged_len = 0;
+        self.view = OnceLock::new();
     }
 
     /// Channel names.
@@ -172,7 +229,7 @@ impl Trace {
 
     /// Number of samples.
     pub fn len(&self) -> usize {
-        self.len
+        self.flushed + self.staged_len
     }
 
     /// True when there is no sample.
@@ -265,14 +322,15 @@ impl Trace {
         for (i, values) in wheels.chunks_exact_mut(WHEEL_CHANNELS.len()).enumerate() {
             values.copy_from_slice(&wheel(i));
         }
-        if self.len == self.capacity {
-            self.grow();
+        let at = self.staged_len * CHANNELS;
+        self.staged[at..at + CHANNELS].copy_from_slice(&row);
+        self.staged_len += 1;
+        if self.view.get().is_some() {
+            self.view = OnceLock::new();
         }
-        let at = self.len;
-        for (column, v) in self.data.chunks_exact_mut(self.capacity).zip(row) {
-            column[at] = v;
+        if self.staged_len == BLOCK {
+            self.flush();
         }
-        self.len += 1;
     }
 
     /// What the controller did over the trace, from its channels: peak yaw moments asked
@@ -376,5 +434,53 @@ mod tests {
         assert_eq!(grown.channel("brake_delta_rr_nm")[9], 27.0);
         assert_eq!(grown.channel("lateral_error_m")[n - 1], -((n - 1) as f64));
         assert_eq!(grown.time().len(), n);
+    }
+
+    /// Samples still staged as rows read as the columns' last samples; a push after a read
+    /// is seen by the next read; flushing changes nothing that is read.
+    #[test]
+    fn staged_samples_read_like_the_others() {
+        let mut t = Trace::new();
+        let push = |t: &mut Trace, k: usize| {
+            let o = VehicleOutputs {
+                time_s: k as f64,
+                yaw_rate_radps: -(k as f64),
+                ..VehicleOutputs::default()
+            };
+            let input = VehicleInput {
+                brake_torque_nm: [0.0, 0.0, 0.0, 2.0 * k as f64],
+                ..VehicleInput::default()
+            };
+            t.push(
+                &o,
+                &input,
+                &ActuatorCommand::default(),
+                &SampleExtras::default(),
+            );
+        };
+        let expect = |n: usize| -> Vec<f64> { (0..n).map(|k| k as f64).collect() };
+        for k in 0..BLOCK + 3 {
+            push(&mut t, k);
+        }
+        assert_eq!(t.time(), expect(BLOCK + 3));
+        assert_eq!(
+            t.channel("brake_command_rr_nm")[BLOCK + 2],
+            2.0 * (BLOCK + 2) as f64
+        );
+        push(&mut t, BLOCK + 3);
+        assert_eq!(t.time(), expect(BLOCK + 4));
+        assert_eq!(
+            t.channel("yaw_rate_radps")[BLOCK + 3],
+            -((BLOCK + 3) as f64)
+        );
+        let before = t.clone();
+        t.flush();
+        assert_eq!(t, before);
+        assert_eq!(t.time(), expect(BLOCK + 4));
+        for k in BLOCK + 4..2 * BLOCK {
+            push(&mut t, k);
+        }
+        assert_eq!(t.time(), expect(2 * BLOCK));
+        assert_eq!(t.len(), 2 * BLOCK);
     }
 }
