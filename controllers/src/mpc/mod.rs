@@ -251,7 +251,7 @@ impl Mpc {
         });
         // The solver scales the problem once, at set-up, from the matrices it is given
         // (updates reuse that scaling): set it up with the model of the car driving
-        // straight at 80 km/h, so the scaling fits the matrices it will see.
+        // straight at 22 m/s, so the scaling fits the matrices it will see.
         let p0 = build_p(&layout, &w);
         let (mut a, slots) = build_a(&layout);
         let mut pm = p0.clone();
