@@ -21,9 +21,10 @@
 //! # The QP
 //!
 //! [`qp`]: move blocking (the inputs may change at `input_blocks` points of the horizon:
-//! the first free step alone, then the rest in equal blocks), condensed: the predicted
-//! states are affine in the inputs and are substituted, so the variables are 4 inputs (the
-//! yaw-control force change commanded at each wheel, kN) per block and one sideslip slack.
+//! the first free step alone, then the rest in equal blocks), condensed but for the
+//! sideslip: the predicted states are affine in the inputs and are substituted, so the
+//! variables are 4 inputs (the yaw-control force change commanded at each wheel, kN) per
+//! block, each step's sideslip (tied to the inputs by an equality) and one sideslip slack.
 //! Minimise
 //!
 //! ```text
@@ -76,7 +77,7 @@ pub mod qp;
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
 };
 use nalgebra::SVector;
 use yawlab_sim::{
@@ -163,14 +164,14 @@ pub struct Mpc {
     brake_cost: f64,
     extrapolate: bool,
     solver: DefaultSolver<f64>,
-    /// The cost matrix (its constant part in `p0`, the states' terms added each step).
+    /// The cost matrix (its constant part in `p0`, the yaw rate's terms added each step).
     p: CscMatrix<f64>,
     p0: Vec<f64>,
     a: CscMatrix<f64>,
     q: Vec<f64>,
     b: Vec<f64>,
-    /// Where the sideslip rows' input entries sit in `a` ([`build_a`]).
-    slots: Vec<[usize; 2]>,
+    /// Where the sideslip equalities' input entries sit in `a` ([`build_a`]).
+    slots: Vec<usize>,
     prediction: Prediction,
     /// Largest steering addition, rad, and its rate, rad/s.
     steer_limits: (f64, f64),
@@ -274,7 +275,7 @@ impl Mpc {
             let m = model::discretise(&model::continuous(car, &nominal), core.dt_s);
             prediction.fill(&layout, &m.ad, &m.bd, &m.bd_steer, |_| m.cd);
             prediction.constraint_entries(&layout, &slots, &mut a);
-            prediction.cost_matrix(&layout, &p0.nzval, w.q_sideslip, w.q_yaw_rate, &mut pm);
+            prediction.cost_matrix(&layout, &p0.nzval, w.q_yaw_rate, &mut pm);
         }
         let q = vec![0.0; a.n];
         let mut b = vec![0.0; a.m];
@@ -288,7 +289,10 @@ impl Mpc {
             .max_iter(p.integer("max_iter") as u32)
             .build()
             .map_err(|e| format!("solver settings: {e:?}"))?;
-        let cones = [NonnegativeConeT(layout.rows())];
+        let cones = [
+            ZeroConeT(layout.n),
+            NonnegativeConeT(layout.rows() - layout.n),
+        ];
         let solver = DefaultSolver::new(&pm, &q, &a, &b, &cones, settings)
             .map_err(|e| format!("cannot set up the QP: {e:?}"))?;
         if !solver.is_data_update_allowed() {
@@ -465,14 +469,14 @@ impl Mpc {
                 }
             }
         }
-        // The sideslip rows: |beta_k| <= bound + s with beta_k = G_k v + h_k.
+        // The sideslip: beta_k - G_k v = h_k, and |beta_k| <= bound + s.
         let inputs = l.inputs();
         let pr = &self.prediction;
         for k in 1..=n {
+            self.b[k - 1] = pr.free[k - 1].0;
             let row = l.row_sideslip() + 2 * (k - 1);
-            let h = pr.free[k - 1].0;
-            self.b[row] = r.sideslip_bound_rad - h;
-            self.b[row + 1] = r.sideslip_bound_rad + h;
+            self.b[row] = r.sideslip_bound_rad;
+            self.b[row + 1] = r.sideslip_bound_rad;
         }
         pr.constraint_entries(l, &self.slots, &mut self.a);
         // q: tracking targets, the last yaw-control command for the rate term, the slack.
@@ -506,22 +510,21 @@ impl Mpc {
         }
         let mut trajectory = std::mem::take(&mut self.reference);
         self.core.reference_trajectory(e, rate, n, &mut trajectory);
-        // The states' cost, q_b (beta_k - beta_ref)^2 + q_r (r_k - target)^2 with the
-        // predicted states affine in the inputs: its quadratic part into P, its linear part
-        // into q.
-        pr.cost_matrix(l, &self.p0, self.q_sideslip, self.q_yaw_rate, &mut self.p);
+        // The states' cost, q_b (beta_k - beta_ref)^2 + q_r (r_k - target)^2: the sideslip's
+        // on its variables, the yaw rate's with the predicted yaw rate affine in the inputs
+        // (its quadratic part into P, its linear part into q).
+        pr.cost_matrix(l, &self.p0, self.q_yaw_rate, &mut self.p);
         let (qb, qr) = (self.q_sideslip, self.q_yaw_rate);
         for (k, (beta_ref, r_ref)) in (1..=n).zip(trajectory.iter().copied()) {
             // The deadband: the target is the reference moved toward the measured yaw rate
             // by the deadband (as the PID and LQR see their errors).
             let gap = r_ref - self.heading_gain * self.heading_err_rad - s.yaw_rate_radps;
             let target = s.yaw_rate_radps + gap.signum() * (gap.abs() - r.deadband_radps).max(0.0);
-            let (hb, hr) = pr.free[k - 1];
-            let gb = &pr.sideslip[(k - 1) * inputs..k * inputs];
+            let hr = pr.free[k - 1].1;
             let gr = &pr.yaw_rate[(k - 1) * inputs..k * inputs];
-            let active = l.active(k);
-            for c in 0..active {
-                self.q[c] += 2.0 * qb * (hb - beta_ref) * gb[c] + 2.0 * qr * (hr - target) * gr[c];
+            self.q[l.col_beta(k)] = -2.0 * qb * beta_ref;
+            for (q, g) in self.q.iter_mut().zip(gr).take(l.active(k)) {
+                *q += 2.0 * qr * (hr - target) * g;
             }
         }
         self.reference = trajectory;

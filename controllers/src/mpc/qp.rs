@@ -1,19 +1,22 @@
-//! The MPC's QP, condensed: the states are eliminated, the inputs are the variables.
+//! The MPC's QP, condensed but for the sideslip: the states are eliminated, except each
+//! step's sideslip, which the soft bound constrains.
 //!
-//! Variables `z = [v_0 .. v_{B-1}, s]`: the four wheels' inputs per input block (move
-//! blocking), and with integrated steering a fifth, the front steering addition; one
-//! sideslip slack. The linearised model is the same at every step of the horizon, so each
-//! predicted state is affine in the inputs, `x_k = X_k v + h_k` ([`Prediction`]): the
-//! dynamics are no rows of the QP, and only the sideslip and yaw rate of each step (what
-//! the cost and the sideslip bound see) are kept. Rows (all `A z <= b`, nonnegative cone):
-//! two bounds per input and block, with steering two rate rows per block after the first,
-//! two sideslip rows per step and `s >= 0`. The first `delay` steps of the horizon carry no
-//! free input: the commands already sent act there (the measurement is that much older than
-//! the command).
+//! Variables `z = [v_0 .. v_{B-1}, beta_1 .. beta_N, s]`: the four wheels' inputs per input
+//! block (move blocking), and with integrated steering a fifth, the front steering addition;
+//! the sideslip of each step; one sideslip slack. The linearised model is the same at every
+//! step of the horizon, so each predicted state is affine in the inputs, `x_k = X_k v + h_k`
+//! ([`Prediction`]): the yaw rate is substituted into the cost, and the sideslip is tied to
+//! the inputs by one equality per step, `beta_k - G_k v = h_k` (the first rows, zero cone).
+//! Then (`A z <= b`, nonnegative cone): two bounds per input and block, with steering two
+//! rate rows per block after the first, two sideslip rows per step (`|beta_k| <= bound +
+//! s`) and `s >= 0`. The first `delay` steps of the horizon carry no free input: the
+//! commands already sent act there (the measurement is that much older than the command).
 //!
-//! The condensed QP has the sparse one's minimiser (the same cost and constraints with the
-//! states substituted): `nu B + 1` variables and `2 nu B + 2 (B - 1) + 2 N + 1` rows instead
-//! of `nu B + NX N + 1` and `NX N` more rows, which is what makes a solve fast.
+//! The QP has the sparse one's minimiser (the same cost and constraints with the states
+//! substituted): at horizon 20, 37 variables and 93 rows instead of 137 and 193. Substituting
+//! the sideslip too would leave 17 variables, but its bound's rows then each hold every input
+//! and the slack, and clarabel takes about twice the iterations (12-13 against 7) at about
+//! the same cost per iteration.
 
 use clarabel::algebra::CscMatrix;
 use nalgebra::{SMatrix, SVector};
@@ -101,7 +104,11 @@ impl Layout {
 
     /// Column of the sideslip slack.
     pub fn col_s(&self) -> usize {
-        self.inputs()
+        self.inputs() + self.n
+    }
+    /// Column of the sideslip at step k (1..=n).
+    pub fn col_beta(&self, k: usize) -> usize {
+        self.inputs() + k - 1
     }
 
     /// Number of variables.
@@ -109,9 +116,9 @@ impl Layout {
         self.col_s() + 1
     }
 
-    /// First row of the input bounds.
+    /// First row of the input bounds (after the sideslip equalities, one per step).
     pub fn row_bounds(&self) -> usize {
-        0
+        self.n
     }
 
     /// First row of the steering rate rows (two per block after the first).
@@ -134,11 +141,16 @@ impl Layout {
         self.row_sideslip() + 2 * self.n + 1
     }
 
-    /// Index of the cost matrix's entry (r, c), r <= c, among its nonzeros (the upper
-    /// triangle is dense, column after column).
+    /// Index of the cost matrix's entry (r, c), r <= c, among its nonzeros: the inputs'
+    /// upper triangle is dense, column after column; the sideslips' and the slack's columns
+    /// hold their diagonal only (r = c).
     pub fn p_at(&self, r: usize, c: usize) -> usize {
-        debug_assert!(r <= c && c < self.cols());
-        c * (c + 1) / 2 + r
+        let nv = self.inputs();
+        if c < nv {
+            c * (c + 1) / 2 + r
+        } else {
+            nv * (nv + 1) / 2 + (c - nv)
+        }
     }
 }
 
@@ -165,9 +177,9 @@ pub fn csc(rows: usize, cols: usize, t: &[(usize, usize, f64)]) -> (CscMatrix<f6
 }
 
 /// The constraint matrix's pattern, and for each step k (1..=n) and input c below
-/// `active(k)` the nonzero indices of its two sideslip rows' entries, at
+/// `active(k)` the nonzero index of its entry in step k's sideslip equality, at
 /// `[(k - 1) * inputs + c]`.
-pub fn build_a(l: &Layout) -> (CscMatrix<f64>, Vec<[usize; 2]>) {
+pub fn build_a(l: &Layout) -> (CscMatrix<f64>, Vec<usize>) {
     let mut t: Vec<(usize, usize, f64)> = Vec::new();
     let nu = l.nu;
     for j in 0..l.blocks() {
@@ -188,14 +200,17 @@ pub fn build_a(l: &Layout) -> (CscMatrix<f64>, Vec<[usize; 2]>) {
         }
     }
     let inputs = l.inputs();
-    let mut at = vec![[usize::MAX; 2]; l.n * inputs];
+    let mut at = vec![usize::MAX; l.n * inputs];
     for k in 1..=l.n {
-        let row = l.row_sideslip() + 2 * (k - 1);
+        let row = k - 1;
+        t.push((row, l.col_beta(k), 1.0));
         for c in 0..l.active(k) {
-            at[(k - 1) * inputs + c] = [t.len(), t.len() + 1];
+            at[(k - 1) * inputs + c] = t.len();
             t.push((row, c, 0.0));
-            t.push((row + 1, c, 0.0));
         }
+        let row = l.row_sideslip() + 2 * (k - 1);
+        t.push((row, l.col_beta(k), 1.0));
+        t.push((row + 1, l.col_beta(k), -1.0));
         t.push((row, l.col_s(), -1.0));
         t.push((row + 1, l.col_s(), -1.0));
     }
@@ -203,13 +218,7 @@ pub fn build_a(l: &Layout) -> (CscMatrix<f64>, Vec<[usize; 2]>) {
     let (a, position) = csc(l.rows(), l.cols(), &t);
     let slots = at
         .iter()
-        .map(|s| {
-            if s[0] == usize::MAX {
-                *s
-            } else {
-                s.map(|i| position[i])
-            }
-        })
+        .map(|&i| if i == usize::MAX { i } else { position[i] })
         .collect();
     (a, slots)
 }
@@ -233,14 +242,19 @@ pub struct Weights {
     pub slack_quadratic: f64,
 }
 
-/// The cost matrix's pattern (the dense upper triangle) with its constant part: the inputs'
-/// size and rate terms and the slack's (the states' terms are added every step, [`Qp::p`]).
+/// The cost matrix's pattern ([`Layout::p_at`]) with its constant part: the inputs' size and
+/// rate terms, the sideslips' and the slack's (the yaw rate's terms are added every step,
+/// [`Prediction::cost_matrix`]).
 pub fn build_p(l: &Layout, w: &Weights) -> CscMatrix<f64> {
     let cols = l.cols();
     let mut t: Vec<(usize, usize, f64)> = Vec::with_capacity(cols * (cols + 1) / 2);
     for c in 0..cols {
-        for r in 0..=c {
-            t.push((r, c, 0.0));
+        if c < l.inputs() {
+            for r in 0..=c {
+                t.push((r, c, 0.0));
+            }
+        } else {
+            t.push((c, c, 0.0));
         }
     }
     let (mut p, position) = csc(cols, cols, &t);
@@ -265,6 +279,9 @@ pub fn build_p(l: &Layout, w: &Weights) -> CscMatrix<f64> {
         }
     }
     p.nzval[l.p_at(l.col_s(), l.col_s())] = 2.0 * w.slack_quadratic;
+    for k in 1..=l.n {
+        p.nzval[l.p_at(l.col_beta(k), l.col_beta(k))] = 2.0 * w.q_sideslip;
+    }
     p
 }
 
@@ -333,32 +350,28 @@ impl Prediction {
 }
 
 impl Prediction {
-    /// The sideslip rows' entries of the constraint matrix `a` (at `slots`, [`build_a`]).
-    pub fn constraint_entries(&self, l: &Layout, slots: &[[usize; 2]], a: &mut CscMatrix<f64>) {
+    /// The sideslip equalities' input entries of the constraint matrix `a` (`-G_k`, at
+    /// `slots`, [`build_a`]).
+    pub fn constraint_entries(&self, l: &Layout, slots: &[usize], a: &mut CscMatrix<f64>) {
         let inputs = l.inputs();
         for k in 1..=l.n {
             for c in 0..l.active(k) {
-                let [plus, minus] = slots[(k - 1) * inputs + c];
-                let g = self.sideslip[(k - 1) * inputs + c];
-                a.nzval[plus] = g;
-                a.nzval[minus] = -g;
+                a.nzval[slots[(k - 1) * inputs + c]] = -self.sideslip[(k - 1) * inputs + c];
             }
         }
     }
 
     /// The cost matrix: its constant part `p0` (the nonzeros of [`build_p`]) and the
-    /// quadratic part of the states' cost, `sum_k q_b beta_k^2 + q_r r_k^2` (1/rad^2,
-    /// 1/(rad/s)^2).
-    pub fn cost_matrix(&self, l: &Layout, p0: &[f64], q_b: f64, q_r: f64, p: &mut CscMatrix<f64>) {
+    /// quadratic part of the yaw rate's cost, `sum_k q_r r_k^2` (1/(rad/s)^2).
+    pub fn cost_matrix(&self, l: &Layout, p0: &[f64], q_r: f64, p: &mut CscMatrix<f64>) {
         p.nzval.copy_from_slice(p0);
         let inputs = l.inputs();
         for k in 1..=l.n {
-            let gb = &self.sideslip[(k - 1) * inputs..k * inputs];
             let gr = &self.yaw_rate[(k - 1) * inputs..k * inputs];
             for c in 0..l.active(k) {
                 let column = &mut p.nzval[l.p_at(0, c)..=l.p_at(c, c)];
                 for (rr, entry) in column.iter_mut().enumerate() {
-                    *entry += 2.0 * (q_b * gb[rr] * gb[c] + q_r * gr[rr] * gr[c]);
+                    *entry += 2.0 * q_r * gr[rr] * gr[c];
                 }
             }
         }
@@ -389,7 +402,9 @@ mod tests {
         assert_eq!((a.m, a.n), (l.rows(), l.cols()));
         assert_eq!(slots.len(), l.n * l.inputs());
         let p = build_p(&l, &weights());
-        assert_eq!(p.nzval.len(), l.cols() * (l.cols() + 1) / 2);
+        let nv = l.inputs();
+        assert_eq!(p.nzval.len(), nv * (nv + 1) / 2 + l.n + 1);
+        assert_eq!(l.p_at(l.col_s(), l.col_s()), p.nzval.len() - 1);
     }
 
     fn weights() -> Weights {
