@@ -175,13 +175,10 @@ impl Trace {
         let len = self.len();
         let view = self.view.get_or_init(|| {
             let mut view = vec![0.0; self.names.len() * len];
-            let channels = self.names.len();
             for (c, column) in view.chunks_exact_mut(len).enumerate() {
                 let start = c * self.capacity;
                 column[..self.flushed].copy_from_slice(&self.data[start..start + self.flushed]);
-                for (j, v) in column[self.flushed..].iter_mut().enumerate() {
-                    *v = self.staged[j * channels + c];
-                }
+                self.unstage(c, &mut column[self.flushed..]);
             }
             view
         });
@@ -201,6 +198,14 @@ impl Trace {
         self.capacity = capacity;
     }
 
+    /// Channel c of the staged samples, into `out` (one value per staged sample).
+    fn unstage(&self, c: usize, out: &mut [f64]) {
+        let channels = self.names.len();
+        for (j, v) in out.iter_mut().enumerate() {
+            *v = self.staged[j * channels + c];
+        }
+    }
+
     /// Move the staged samples into the columns (a run does this when it ends, so reading
     /// its trace copies nothing).
     pub fn flush(&mut self) {
@@ -210,13 +215,12 @@ impl Trace {
         while self.flushed + self.staged_len > self.capacity {
             self.grow();
         }
-        let channels = self.names.len();
         let (at, n) = (self.flushed, self.staged_len);
-        for (c, column) in self.data.chunks_exact_mut(self.capacity).enumerate() {
-            for (j, v) in column[at..at + n].iter_mut().enumerate() {
-                *v = self.staged[j * channels + c];
-            }
+        let mut data = std::mem::take(&mut self.data);
+        for (c, column) in data.chunks_exact_mut(self.capacity).enumerate() {
+            self.unstage(c, &mut column[at..at + n]);
         }
+        self.data = data;
         self.flushed += n;
         self.staged_len = 0;
         self.view = OnceLock::new();
